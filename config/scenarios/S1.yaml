@@ -1,0 +1,26 @@
+# Scenario 1 of the paper (section V-A): state feedback only, no disturbance.
+name: S1
+description: "State feedback (IV.5) designed on the printed (V.2); no disturbance."
+aircraft: aircraft.yaml
+path:
+  t_N: 5.0                       # [s] transition time
+  V0: 1.0                        # [m/s]
+  VN: 15.0                       # [m/s]
+  N: 10                          # sub-intervals of the partition
+  partition_exponent: "475/1918" # t_k = t_N (k/N)^e
+  trim: small_angle              # small_angle (II.8) | exact (II.6)
+  pitch_rate: paper              # paper (dTheta/dt := dGamma/dt) | exact
+design:
+  abar: printed                  # printed (V.2) | paper | jacobian
+  check_model: jacobian          # model of the (IV.4) check: paper | jacobian
+  j: 10
+  Q0: [1, 1, 1, 1, 2, 2]         # diagonal of Q0 (V.3)
+  R: [0.05, 1]                   # diagonal of R (V.3)
+filter:
+  enabled: false
+disturbance:
+  type: none
+simulation:
+  plant_rate: 1000.0             # [Hz] RK4 step
+  control_rate: 200.0            # [Hz] controller period, command held between
+  duration: 5.0                  # [s]

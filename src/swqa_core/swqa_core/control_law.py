@@ -1,0 +1,127 @@
+"""The control law (IV.1) as a discrete-time stepper with explicit state.
+
+At each control instant t_n the stepper maps (t_n, plant state, ReferenceSample) to
+
+    u = u-bar + u^,  u-bar = -F x,  u^ = H^l (C x^ - y)              (IV.1), (IV.5), (IV.7)
+    F_total = F-bar + u[0],  Tq_total = Tq-bar + u[1]
+
+and advances the Beard-Jones filter state x^ over one control period, discretized
+exactly with y held (zero-order hold). The same object runs in the offline simulator
+and inside the controller node.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import expm
+
+from .dynamics import wrap_angle
+from .errors import ParameterError
+from .linear_model import output_matrix
+
+__all__ = ["ControlLaw", "ControlOutput", "incremental_state", "FRAME_SWITCH_POLICIES"]
+
+FRAME_SWITCH_POLICIES = ("keep", "rotate")
+
+
+def incremental_state(state, ref):
+    """x (6,) of (III.13): errors from ``ref`` rotated into the frame ``ref.frame_angle``.
+
+    ``state`` = (X, Z, dX/dt, dZ/dt, Theta, dTheta/dt); theta error wrapped to (-pi, pi].
+    """
+    c, s = math.cos(ref.frame_angle), math.sin(ref.frame_angle)
+    ex, ez = state[0] - ref.X, state[1] - ref.Z
+    evx, evz = state[2] - ref.X_dot, state[3] - ref.Z_dot
+    return np.array([c * ex - s * ez, c * evx - s * evz, s * ex + c * ez, s * evx + c * evz,
+                     wrap_angle(state[4] - ref.theta), state[5] - ref.theta_rate])
+
+
+@dataclass(frozen=True)
+class ControlOutput:
+    """One command and its parts. Thrust [N], moment [N m]; arrays are (2,) [f, tau_q]."""
+
+    thrust: float
+    moment: float
+    trim: tuple          # (F-bar [N], Tq-bar [N m])
+    feedback: np.ndarray  # -F x
+    rejection: np.ndarray  # u^ of the Beard-Jones filter (zeros when disabled)
+    x: np.ndarray         # (6,) incremental state
+    filter_state: np.ndarray  # (6,) x^ used for this command
+    interval: int
+
+
+class ControlLaw:
+    """State feedback plus optional Beard-Jones filter, stepped at a fixed period.
+
+    Parameters
+    ----------
+    gain : (2, 6) array_like, F of (IV.5).
+    control_period : float, s.
+    bj_filter : BeardJonesFilter or None.
+    frame_switch : ``keep`` (the filter state is kept as it is when Theta-bar_k switches,
+        the paper's literal reading) or ``rotate`` (its x^/z^ pairs are rotated into the new
+        frame).
+    """
+
+    def __init__(self, gain, control_period, bj_filter=None, frame_switch="keep"):
+        if not (control_period > 0.0 and math.isfinite(control_period)):
+            raise ParameterError(f"control_period must be positive, got {control_period!r}")
+        if frame_switch not in FRAME_SWITCH_POLICIES:
+            raise ParameterError(f"filter frame_switch {frame_switch!r} unknown; valid: "
+                                 f"{', '.join(FRAME_SWITCH_POLICIES)}")
+        self.gain = np.array(gain, dtype=float)
+        if self.gain.shape != (2, 6):
+            raise ParameterError(f"gain F must be (2, 6), got {self.gain.shape}")
+        self.control_period = float(control_period)
+        self.bj_filter = bj_filter
+        self.frame_switch = frame_switch
+        self._c = output_matrix()
+        if bj_filter is not None:
+            n = 6
+            aug = np.zeros((n + 2, n + 2))
+            aug[:n, :n] = bj_filter.a_y
+            aug[:n, n:] = bj_filter.b_y
+            disc = expm(aug * self.control_period)
+            self._phi = disc[:n, :n]
+            self._gamma = disc[:n, n:]
+            self._h_left = bj_filter.h_left
+        self.reset()
+
+    def reset(self):
+        """Filter state x^ = 0, no interval seen yet."""
+        self.filter_state = np.zeros(6)
+        self.frame_angle = None
+        self.steps = 0
+
+    def step(self, t, state, ref):
+        """Command for plant ``state`` at time ``t`` [s] against ReferenceSample ``ref``."""
+        if self.frame_angle is not None and ref.frame_angle != self.frame_angle:
+            self._on_frame_switch(ref.frame_angle - self.frame_angle)
+        self.frame_angle = ref.frame_angle
+        x = incremental_state(state, ref)
+        feedback = -(self.gain @ x)
+        xhat = self.filter_state
+        if self.bj_filter is not None:
+            y = x[[0, 2]]
+            rejection = self._h_left @ (self._c @ xhat - y)
+            self.filter_state = self._phi @ xhat + self._gamma @ y
+        else:
+            rejection = np.zeros(2)
+        u = feedback + rejection
+        self.steps += 1
+        return ControlOutput(thrust=ref.thrust + float(u[0]), moment=ref.moment + float(u[1]),
+                             trim=(ref.thrust, ref.moment), feedback=feedback,
+                             rejection=rejection, x=x, filter_state=xhat,
+                             interval=ref.interval)
+
+    def _on_frame_switch(self, delta):
+        if self.frame_switch != "rotate":
+            return
+        c, s = math.cos(delta), math.sin(delta)
+        # New frame = old frame rotated by delta: p_new = R(delta) applied in frame space.
+        xs = self.filter_state.copy()
+        for i, j in ((0, 2), (1, 3)):
+            xs[i], xs[j] = c * self.filter_state[i] - s * self.filter_state[j], \
+                s * self.filter_state[i] + c * self.filter_state[j]
+        self.filter_state = xs

@@ -1,0 +1,244 @@
+"""The take-off path (V.1), its positions (II.4), trim values (II.7)-(II.10), partition t_k.
+
+All angles in radians, earth axes with Z down. ``ReferencePath.sample(t)`` returns one
+``ReferenceSample``: a pure function of t, so the offline simulation and the reference
+node publish identical numbers.
+"""
+
+import math
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from .errors import ParameterError
+from .trim import TRIM_METHODS, solve_trim
+from .validation import require_positive
+
+__all__ = ["PathConfig", "ReferenceSample", "ReferencePath", "PITCH_RATE_MODES",
+           "partition_times"]
+
+PITCH_RATE_MODES = ("paper", "exact")
+
+# Gauss-Legendre nodes and weights on [-1, 1] for the position quadrature.
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
+
+
+@dataclass(frozen=True)
+class PathConfig:
+    """Parameters of the take-off path (V.1) and of its trim.
+
+    t_N [s] transition time; V0, VN [m/s] initial and final speed; N sub-intervals with
+    t_k = t_N (k/N)^partition_exponent; trim ``small_angle`` (II.8) or ``exact`` (II.6);
+    pitch_rate ``paper`` (dTheta/dt := dGamma/dt) or ``exact`` (d(Gamma + alpha)/dt).
+    """
+
+    t_N: float = 5.0
+    V0: float = 1.0
+    VN: float = 15.0
+    N: int = 10
+    partition_exponent: float = 475.0 / 1918.0
+    trim: str = "small_angle"
+    pitch_rate: str = "paper"
+
+    def __post_init__(self):
+        require_positive("path.t_N", self.t_N, None)
+        require_positive("path.V0", self.V0, None)
+        require_positive("path.VN", self.VN, None)
+        require_positive("path.partition_exponent", self.partition_exponent, None)
+        if not isinstance(self.N, int) or isinstance(self.N, bool) or self.N < 1:
+            raise ParameterError(f"path.N must be a positive integer, got {self.N!r}")
+        if self.trim not in TRIM_METHODS:
+            raise ParameterError(f"path.trim {self.trim!r} unknown; valid: {', '.join(TRIM_METHODS)}")
+        if self.pitch_rate not in PITCH_RATE_MODES:
+            raise ParameterError(
+                f"path.pitch_rate {self.pitch_rate!r} unknown; valid: {', '.join(PITCH_RATE_MODES)}")
+
+    @classmethod
+    def from_mapping(cls, data, source=None):
+        """Build from a scenario's ``path:`` section; ``partition_exponent`` may be "a/b"."""
+        data = dict(data or {})
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(data) - known)
+        if unknown:
+            raise ParameterError(f"unknown parameter path.{unknown[0]} (in {source}); "
+                                 f"valid: {', '.join(sorted(known))}")
+        exp = data.get("partition_exponent")
+        if isinstance(exp, str) and "/" in exp:
+            num, den = exp.split("/", 1)
+            try:
+                data["partition_exponent"] = float(num) / float(den)
+            except (ValueError, ZeroDivisionError):
+                raise ParameterError(f"path.partition_exponent (in {source}) must be a "
+                                     f"number or 'a/b', got {exp!r}") from None
+        try:
+            return cls(**data)
+        except ParameterError as exc:
+            raise ParameterError(f"{exc} (in {source})") from None
+
+
+def partition_times(config):
+    """t_k = t_N (k/N)^e for k = 0..N: (N+1,) ndarray [s] (reading 5 of the notes)."""
+    k = np.arange(config.N + 1, dtype=float)
+    return config.t_N * (k / config.N) ** config.partition_exponent
+
+
+@dataclass(frozen=True)
+class ReferenceSample:
+    """Reference and trim at one instant. SI units, radians, earth axes (Z down)."""
+
+    t: float                 # [s]
+    speed: float             # [m/s] V-bar
+    gamma: float             # [rad] Gamma-bar
+    speed_rate: float        # [m/s^2] dV-bar/dt
+    gamma_rate: float        # [rad/s] dGamma-bar/dt
+    gamma_accel: float       # [rad/s^2] d2Gamma-bar/dt2
+    X: float                 # [m]
+    Z: float                 # [m]
+    X_dot: float             # [m/s]
+    Z_dot: float             # [m/s]
+    X_ddot: float            # [m/s^2]
+    Z_ddot: float            # [m/s^2]
+    theta: float             # [rad] Theta-bar = Gamma-bar + alpha-bar
+    theta_rate: float        # [rad/s] dTheta-bar/dt (see PathConfig.pitch_rate)
+    theta_accel: float       # [rad/s^2] d2Theta-bar/dt2 used in (II.10)
+    alpha: float             # [rad] alpha-bar
+    thrust: float            # [N] F-bar
+    moment: float            # [N m] Tq-bar (II.10)
+    lift: float              # [N] L-bar
+    drag: float              # [N] D-bar
+    aero_moment: float       # [N m] M-bar
+    interval: int            # k: t in (t_k, t_k+1]
+    frame_angle: float       # [rad] Theta-bar_k = Theta-bar(t_k), the frame of (III.10)
+
+
+class ReferencePath:
+    """The path (V.1) for one aircraft and PathConfig, with trim and partition."""
+
+    def __init__(self, model, config=PathConfig()):
+        self.model = model
+        self.config = config
+        self.partition = partition_times(config)
+        self._frame_angles = [self._theta_bar(tk) for tk in self.partition]
+        # Cumulative positions on a grid, refined below by one quadrature of a cell.
+        self._cell = config.t_N / 1000.0
+        n_cells = 1000
+        grid_x = [0.0]
+        grid_z = [0.0]
+        for j in range(n_cells):
+            dx, dz = self._integral(j * self._cell, (j + 1) * self._cell)
+            grid_x.append(grid_x[-1] + dx)
+            grid_z.append(grid_z[-1] + dz)
+        self._grid_x = grid_x
+        self._grid_z = grid_z
+
+    # -- path shape (V.1) -----------------------------------------------------------
+    def shape(self, t):
+        """(V, dV/dt, Gamma, dGamma/dt, d2Gamma/dt2) of (V.1) at t [s]; held after t_N."""
+        c = self.config
+        if t >= c.t_N:
+            return c.VN, 0.0, 0.0, 0.0, 0.0
+        w = math.pi / c.t_N
+        cos_wt = math.cos(w * t)
+        sin_wt = math.sin(w * t)
+        speed = c.V0 + (c.VN - c.V0) * (1.0 - cos_wt) / 2.0
+        speed_rate = math.pi * (c.VN - c.V0) * sin_wt / (2.0 * c.t_N)
+        gamma = math.pi / 2.0 - (math.pi / 4.0) * (1.0 - cos_wt)
+        gamma_rate = -math.pi ** 2 * sin_wt / (4.0 * c.t_N)
+        gamma_accel = -math.pi ** 3 * cos_wt / (4.0 * c.t_N ** 2)
+        return speed, speed_rate, gamma, gamma_rate, gamma_accel
+
+    def _velocity(self, t):
+        speed, _, gamma, _, _ = self.shape(t)
+        return speed * math.cos(gamma), -speed * math.sin(gamma)
+
+    def _integral(self, a, b):
+        half = 0.5 * (b - a)
+        mid = 0.5 * (a + b)
+        sx = sz = 0.0
+        for x, w in zip(_GL_X, _GL_W):
+            vx, vz = self._velocity(mid + half * x)
+            sx += w * vx
+            sz += w * vz
+        return half * sx, half * sz
+
+    def position(self, t):
+        """(X-bar, Z-bar) [m] from (II.4), starting at the origin at t = 0."""
+        c = self.config
+        if t >= c.t_N:
+            return self._grid_x[-1] + c.VN * (t - c.t_N), self._grid_z[-1]
+        if t <= 0.0:
+            return (0.0, 0.0) if t == 0.0 else self._integral(0.0, t)
+        j = min(int(t / self._cell), len(self._grid_x) - 2)
+        dx, dz = self._integral(j * self._cell, t)
+        return self._grid_x[j] + dx, self._grid_z[j] + dz
+
+    # -- trim -----------------------------------------------------------------------
+    def _alpha_bar(self, t):
+        speed, speed_rate, gamma, gamma_rate, _ = self._unheld_shape(t)
+        return solve_trim(self.model, speed, speed_rate, gamma, gamma_rate,
+                          self.config.trim)[0]
+
+    def _unheld_shape(self, t):
+        # (V.1) continued past [0, t_N] without hold, for derivatives at the ends.
+        c = self.config
+        if t < c.t_N:
+            return self.shape(t)
+        w = math.pi / c.t_N
+        speed = c.V0 + (c.VN - c.V0) * (1.0 - math.cos(w * t)) / 2.0
+        return (speed, math.pi * (c.VN - c.V0) * math.sin(w * t) / (2.0 * c.t_N),
+                math.pi / 2.0 - (math.pi / 4.0) * (1.0 - math.cos(w * t)),
+                -math.pi ** 2 * math.sin(w * t) / (4.0 * c.t_N), 0.0)
+
+    def _theta_bar(self, t):
+        return self.shape(t)[2] + self._trim_at(t)[0]
+
+    def _trim_at(self, t):
+        speed, speed_rate, gamma, gamma_rate, _ = self.shape(t)
+        return solve_trim(self.model, speed, speed_rate, gamma, gamma_rate, self.config.trim)
+
+    def _alpha_rates(self, t):
+        """(d alpha-bar/dt, d2 alpha-bar/dt2) by central differences (pitch_rate=exact)."""
+        if t >= self.config.t_N:
+            return 0.0, 0.0
+        h = 1e-3
+        a_m2, a_m1, a_0, a_p1, a_p2 = (self._alpha_bar(t + i * h) for i in (-2, -1, 0, 1, 2))
+        rate = (a_m2 - 8.0 * a_m1 + 8.0 * a_p1 - a_p2) / (12.0 * h)
+        accel = (-a_m2 + 16.0 * a_m1 - 30.0 * a_0 + 16.0 * a_p1 - a_p2) / (12.0 * h * h)
+        return rate, accel
+
+    # -- partition ------------------------------------------------------------------
+    def interval(self, t):
+        """k with t in (t_k, t_k+1], k in 0..N-1 (t <= 0 gives 0, t > t_N gives N-1)."""
+        tk = self.partition
+        for k in range(1, len(tk)):
+            if t <= tk[k]:
+                return k - 1
+        return len(tk) - 2
+
+    def frame_angle(self, k):
+        """Theta-bar_k = Theta-bar(t_k) [rad] (reading 6 of the notes)."""
+        return self._frame_angles[k]
+
+    # -- one sample -----------------------------------------------------------------
+    def sample(self, t):
+        """The ReferenceSample at t [s]."""
+        speed, speed_rate, gamma, gamma_rate, gamma_accel = self.shape(t)
+        alpha, thrust, lift, drag, aero_m = self._trim_at(t)
+        if self.config.pitch_rate == "paper":
+            theta_rate, theta_accel = gamma_rate, gamma_accel
+        else:
+            a_rate, a_accel = self._alpha_rates(t)
+            theta_rate, theta_accel = gamma_rate + a_rate, gamma_accel + a_accel
+        iy = self.model.params.inertia_y
+        moment = iy * theta_accel - aero_m - self.model.params.static_margin_arm * lift
+        x, z = self.position(t)
+        cos_g, sin_g = math.cos(gamma), math.sin(gamma)
+        k = self.interval(t)
+        return ReferenceSample(
+            t=t, speed=speed, gamma=gamma, speed_rate=speed_rate, gamma_rate=gamma_rate,
+            gamma_accel=gamma_accel, X=x, Z=z, X_dot=speed * cos_g, Z_dot=-speed * sin_g,
+            X_ddot=cos_g * speed_rate - speed * sin_g * gamma_rate,
+            Z_ddot=-sin_g * speed_rate - speed * cos_g * gamma_rate,
+            theta=gamma + alpha, theta_rate=theta_rate, theta_accel=theta_accel, alpha=alpha,
+            thrust=thrust, moment=moment, lift=lift, drag=drag, aero_moment=aero_m,
+            interval=k, frame_angle=self._frame_angles[k])
