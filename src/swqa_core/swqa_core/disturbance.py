@@ -5,7 +5,8 @@ Profiles (``type``):
   paper     (V.6): d = amplitude * sin(1.1 pi sin(pi t / t_N) + 1)   (default [1.5, 0.5])
   step      d = amplitude for t >= start
   sine      d = amplitude * sin(2 pi frequency t + phase)
-A negative amplitude flips the sign (e.g. the sign-flipped (V.6)).
+A negative amplitude flips the sign (e.g. the sign-flipped (V.6)). Keys that a profile
+does not use are accepted and ignored, so one set of ROS parameters serves every profile.
 """
 
 import math
@@ -16,9 +17,7 @@ from .validation import reject_unknown, require_finite, require_positive
 __all__ = ["Disturbance", "DISTURBANCE_TYPES"]
 
 DISTURBANCE_TYPES = ("none", "paper", "step", "sine")
-_KEYS = {"none": ("type",), "paper": ("type", "amplitude", "t_N"),
-         "step": ("type", "amplitude", "start"),
-         "sine": ("type", "amplitude", "frequency", "phase")}
+_KEYS = ("type", "amplitude", "t_N", "start", "frequency", "phase")
 
 
 class Disturbance:
@@ -45,7 +44,7 @@ class Disturbance:
         if kind not in DISTURBANCE_TYPES:
             raise ParameterError(f"disturbance.type {kind!r} (in {source}) unknown; "
                                  f"valid: {', '.join(DISTURBANCE_TYPES)}")
-        reject_unknown(data, _KEYS[kind], source, section="disturbance")
+        reject_unknown(data, _KEYS, source, section="disturbance")
         default_amp = (1.5, 0.5) if kind == "paper" else (0.0, 0.0)
         return cls(kind=kind, amplitude=tuple(data.get("amplitude", default_amp)),
                    t_N=data.get("t_N", t_N), start=data.get("start", 0.0),

@@ -1,0 +1,16 @@
+# Source this file to use the workspace from a shell: the venv with the ROS 2 Jazzy
+# wheels, the colcon install space, and loopback-only discovery.
+#   source scripts/env.sh
+_swqa_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+export VIRTUAL_ENV="$_swqa_root/.venv"
+export PATH="$VIRTUAL_ENV/bin:$PATH"
+# The wheels live in the venv prefix: ament needs it on AMENT_PREFIX_PATH, before and
+# after install/setup.bash (which replaces the variable with the install prefixes).
+export AMENT_PREFIX_PATH="$VIRTUAL_ENV"
+if [ -f "$_swqa_root/install/setup.bash" ]; then
+  # shellcheck disable=SC1091
+  source "$_swqa_root/install/setup.bash"
+  export AMENT_PREFIX_PATH="$AMENT_PREFIX_PATH:$VIRTUAL_ENV"
+fi
+export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
+unset _swqa_root

@@ -1,0 +1,103 @@
+"""controller_node: LQ state feedback plus Beard-Jones filter, one step per control tick.
+
+At start-up the node designs the gains from its parameters (swqa_core.design_controller)
+and refuses to start (exit 2, naming k) when the stability condition (IV.4) fails. It
+then steps the swqa_core ControlLaw once for each tick n, when it holds both the
+PlantState and the ReferenceState of tick n, and publishes the ControlCommand answering
+that state and a ControllerStatus. The tick spacing is the scenario's control rate: a
+state off that grid, or non-finite, is rejected (counted, logged, not answered).
+"""
+
+import math
+import time
+
+from rclpy.node import Node
+from swqa_msgs.msg import ControlCommand, ControllerStatus, PlantState, ReferenceState
+
+from swqa_graph import topics
+from swqa_graph.conversions import (command_to_msg, msg_to_reference, msg_to_state,
+                                    status_to_msg)
+from swqa_graph.parameters import declare, declare_scenario, freeze_parameters
+from swqa_graph.spin import main_wrapper
+
+
+class ControllerNode(Node):
+    def __init__(self):
+        super().__init__("swqa_controller")
+        self.scenario = declare_scenario(
+            self, ("aircraft", "path", "design", "filter", "simulation"))
+        enforce = declare(self, "enforce_stability", True,
+                          "refuse to start when the stability condition (IV.4) fails")
+        freeze_parameters(self)
+        sc = self.scenario
+        self.sim = sc.simulation
+        self.design = sc.controller_design(enforce=bool(enforce))
+        self.law = self.design.control_law(1.0 / self.sim.control_rate)
+        self.states = {}
+        self.references = {}
+        self.next_tick = 0
+        self.rejected = 0
+        self.command_pub = self.create_publisher(ControlCommand, topics.COMMAND, topics.DATA_QOS)
+        self.status_pub = self.create_publisher(ControllerStatus, topics.STATUS, topics.DATA_QOS)
+        self.create_subscription(PlantState, topics.PLANT_STATE, self.on_state, topics.DATA_QOS)
+        self.create_subscription(ReferenceState, topics.REFERENCE, self.on_reference,
+                                 topics.DATA_QOS)
+        m = self.design.margins
+        self.get_logger().info(
+            f"scenario {sc.name}: A-bar {sc.design.abar}, check model {self.design.check_model},"
+            f" min lambda_k* (k=1..N) {m[1:].min():.4f}, Beard-Jones "
+            f"{'on' if sc.filter.enabled else 'off'}, {self.sim.control_rate:g} Hz; QoS "
+            f"{topics.describe_qos(topics.DATA_QOS)}")
+
+    def _reject(self, reason):
+        self.rejected += 1
+        self.get_logger().warning(f"rejected: {reason}; {self.rejected} so far")
+
+    def on_state(self, msg):
+        values = msg_to_state(msg) + (msg.t,)
+        if not all(math.isfinite(v) for v in values):
+            self._reject(f"plant state {msg.sequence} is not finite")
+            return
+        if abs(msg.t - self.sim.tick_time(msg.sequence)) > 1e-9:
+            self._reject(f"plant state {msg.sequence} at t={msg.t} is off the "
+                         f"{self.sim.control_rate:g} Hz grid")
+            return
+        if msg.sequence < self.next_tick:
+            self._reject(f"plant state {msg.sequence} was already answered")
+            return
+        self.states[msg.sequence] = msg
+        self._try_step()
+
+    def on_reference(self, msg):
+        if msg.sequence >= self.next_tick:
+            self.references[msg.sequence] = msg
+        self._try_step()
+
+    def _try_step(self):
+        # Answer the newest state whose reference is here; older unanswered states are
+        # superseded (realtime mode after a late period).
+        ready = [n for n in self.states if n in self.references]
+        if not ready:
+            return
+        n = max(ready)
+        state_msg = self.states[n]
+        ref = msg_to_reference(self.references[n])
+        started = time.perf_counter()
+        out = self.law.step(state_msg.t, msg_to_state(state_msg), ref)
+        elapsed = time.perf_counter() - started
+        self.command_pub.publish(command_to_msg(out, n, state_msg.t))
+        self.status_pub.publish(status_to_msg(
+            out, n, state_msg.t, self.design.margins[min(out.interval + 1,
+                                                         len(self.design.margins) - 1)],
+            elapsed))
+        self.next_tick = n + 1
+        self.states = {k: v for k, v in self.states.items() if k > n}
+        self.references = {k: v for k, v in self.references.items() if k > n}
+
+
+def main(args=None):
+    main_wrapper(ControllerNode, "controller_node")
+
+
+if __name__ == "__main__":
+    main()

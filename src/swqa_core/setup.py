@@ -1,0 +1,29 @@
+"""swqa_core: installable with colcon (ament_python) or with plain pip."""
+
+from glob import glob
+
+from setuptools import setup
+
+package_name = "swqa_core"
+
+setup(
+    name=package_name,
+    version="0.1.0",
+    packages=[package_name],
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
+        ("share/" + package_name, ["package.xml"]),
+        ("share/" + package_name + "/config", glob("../../config/*.yaml")),
+        ("share/" + package_name + "/config/scenarios", glob("../../config/scenarios/*.yaml")),
+    ],
+    install_requires=["numpy", "scipy", "PyYAML"],
+    zip_safe=True,
+    maintainer="swqa_sil developers",
+    maintainer_email="swqa-sil@example.com",
+    description="ROS-free model, design and offline simulation of the SWQA take-off.",
+    license="Apache-2.0",
+    entry_points={"console_scripts": [
+        "swqa-reproduce = swqa_core.reproduce:main",
+        "swqa-simulate = swqa_core.simulate_cli:main",
+    ]},
+)

@@ -1,0 +1,63 @@
+"""Run one node: rclpy init, spin with the events executor, clean shutdown.
+
+The events executor is about twice as fast as the single-threaded one for lock-step
+ping-pong here, but its ``spin()`` busy-loops and ignores signals: it is driven with
+``spin_once(timeout_sec=...)`` in a loop instead.
+"""
+
+import sys
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
+
+from swqa_core.errors import SwqaError
+
+__all__ = ["run_node", "StopRequested"]
+
+
+class StopRequested(Exception):
+    """Raised by a node to end its spin loop normally (exit code in ``code``)."""
+
+    def __init__(self, code=0, reason=""):
+        super().__init__(reason)
+        self.code = code
+
+
+def run_node(factory, args=None, name="node"):
+    """Create the node with ``factory()``, spin until shutdown; return the exit code.
+
+    A SwqaError (invalid parameter, failed design) raised while creating the node is
+    printed with the parameter's name and gives exit code 2.
+    """
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = factory()
+        executor = EventsExecutor()
+        executor.add_node(node)
+        while rclpy.ok() and not getattr(node, "finished", False):
+            executor.spin_once(timeout_sec=0.05)
+        code = getattr(node, "exit_code", 0)
+    except SwqaError as exc:
+        print(f"[{name}] error: {exc}", file=sys.stderr, flush=True)
+        code = 2
+    except StopRequested as exc:
+        code = exc.code
+    except (KeyboardInterrupt, ExternalShutdownException):
+        code = 0
+    finally:
+        if node is not None:
+            close = getattr(node, "close", None)
+            if close is not None:
+                close()
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+def main_wrapper(factory, name):
+    """Entry-point helper: ``sys.exit(run_node(...))``. rclpy's own handlers turn SIGINT
+    and SIGTERM into a context shutdown, which ends the loop cleanly."""
+    sys.exit(run_node(factory, name=name))

@@ -1,0 +1,36 @@
+# State of the simulated SWQA (nonlinear dynamics (II.1)-(II.2)) at one control tick.
+# Published by swqa_plant/plant_node on /swqa/plant/state once per control period;
+# consumed by swqa_controller (which answers it with a ControlCommand) and the recorder.
+# Earth axes (O X Z): X forward, Z down; pitch from the X axis, nose up positive.
+
+std_msgs/Header header        # stamp: sim time of the state; frame_id: "earth"
+uint64 sequence               # [-] control tick n of this state, t = n / control_rate
+float64 t                     # [s] time since the start of the take-off
+
+# Rigid-body state
+float64 x                     # [m] X, earth axes
+float64 z                     # [m] Z, earth axes, down
+float64 x_dot                 # [m/s] dX/dt
+float64 z_dot                 # [m/s] dZ/dt
+float64 pitch                 # [rad] Theta
+float64 pitch_rate            # [rad/s] dTheta/dt
+
+# Air data (still air)
+float64 airspeed              # [m/s] V
+float64 flight_path_angle     # [rad] Gamma = atan2(-dZ/dt, dX/dt)
+float64 angle_of_attack       # [rad] alpha = Theta - Gamma, wrapped to (-pi, pi]
+float64 lift                  # [N] L(V, alpha)
+float64 drag                  # [N] D(V, alpha)
+float64 aero_moment           # [N m] M(V, alpha), about the quarter chord
+
+# Input applied over the period that ended at t (after actuator limits)
+float64 thrust                # [N] F, total rotor thrust along the body X axis
+float64 pitch_moment          # [N m] Tq, rotor pitching moment
+float64 disturbance_x         # [m/s^2] d_x added to d2X/dt2 at t
+float64 disturbance_z         # [m/s^2] d_z added to d2Z/dt2 at t
+
+# Health
+uint64 commands_rejected      # [-] commands refused so far (NaN/Inf or wrong sequence)
+uint64 commands_late          # [-] periods that began without the answering command
+bool command_stale            # true: no valid command for longer than the timeout (failsafe)
+bool actuator_limited         # true: the limits clipped the command of the last period
