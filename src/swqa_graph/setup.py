@@ -16,5 +16,5 @@ setup(
     maintainer_email="swqa-sil@example.com",
     description="Shared ROS 2 glue of the SWQA graph: topics and QoS, conversions, scenario parameters, spin loop, scenario runner.",
     license="Apache-2.0",
-    entry_points={"console_scripts": ["swqa-run = swqa_graph.runner:main"]},
+    entry_points={"console_scripts": []},
 )

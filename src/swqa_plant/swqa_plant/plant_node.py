@@ -66,6 +66,7 @@ class PlantNode(Node):
         self.recorder_ready = False
         self.state_wall = time.monotonic()
         self.tick_walls = []
+        self.progress_every = max(1, int(round(0.25 * sim.control_rate)))  # every 0.25 s
         self.start_wall = time.monotonic()
 
         self.state_pub = self.create_publisher(PlantState, topics.PLANT_STATE, topics.DATA_QOS)
@@ -243,6 +244,8 @@ class PlantNode(Node):
             self.tick, t, state, self.model.air_data(state), self.applied, dist, self.health))
         self.clock_pub.publish(Clock(clock=stamp(t)))
         self.state_wall = time.monotonic()
+        if self.tick % self.progress_every == 0:
+            print(f"SWQA_PROGRESS {t:.3f} {self.sim.duration:.3f}", flush=True)
 
     def finish(self):
         if self.finished:

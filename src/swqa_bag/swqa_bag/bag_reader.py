@@ -1,0 +1,128 @@
+"""Read rosbag2 MCAP bags without ROS: the ``mcap`` library with mcap-ros2-support.
+
+``read_bag(path)`` returns every message, decoded, grouped by topic; ``flight_record``
+turns the graph's topics into the swqa_core FlightRecord the metrics are computed on.
+"""
+
+import struct
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+from mcap.exceptions import EndOfFile, McapError
+from mcap.reader import NonSeekingReader, make_reader
+from mcap_ros2.decoder import DecoderFactory
+
+from swqa_core.metrics import REF_FIELDS, FlightRecord
+
+__all__ = ["BagContents", "read_bag", "bag_file", "flight_record"]
+
+# ReferenceSample attribute -> ReferenceState field (the subset a FlightRecord needs).
+_REF_MSG_FIELDS = {"X": "x", "Z": "z", "X_dot": "x_dot", "Z_dot": "z_dot", "Z_ddot": "z_ddot",
+                   "theta": "pitch", "theta_rate": "pitch_rate", "frame_angle": "frame_angle",
+                   "alpha": "angle_of_attack", "thrust": "thrust", "moment": "pitch_moment",
+                   "lift": "lift", "drag": "drag"}
+
+
+@dataclass
+class BagContents:
+    path: Path
+    metadata: dict                      # metadata.yaml, parsed (empty if absent)
+    messages: dict = field(default_factory=dict)   # topic -> [decoded message]
+    log_times: dict = field(default_factory=dict)  # topic -> [ns]
+    publish_times: dict = field(default_factory=dict)
+    types: dict = field(default_factory=dict)      # topic -> type name
+    channel_metadata: dict = field(default_factory=dict)
+    schemas: dict = field(default_factory=dict)    # type -> definition text
+    mcap_metadata: dict = field(default_factory=dict)  # name -> {key: value}
+    recovered: bool = False   # true: the file had no summary; read up to its last chunk
+
+    def count(self, topic):
+        return len(self.messages.get(topic, []))
+
+    @property
+    def custom_data(self):
+        info = self.metadata.get("rosbag2_bagfile_information", {})
+        return info.get("custom_data") or {}
+
+
+def bag_file(path):
+    """The .mcap file of a bag directory (or the file itself)."""
+    path = Path(path)
+    if path.is_file():
+        return path
+    files = sorted(path.glob("*.mcap"))
+    if not files:
+        raise FileNotFoundError(f"no .mcap file in {path}")
+    return files[0]
+
+
+def read_bag(path, topics=None):
+    """Decode every message of ``path`` (a bag directory or an .mcap file)."""
+    path = Path(path)
+    meta_file = (path if path.is_dir() else path.parent) / "metadata.yaml"
+    metadata = yaml.safe_load(meta_file.read_text()) if meta_file.exists() else {}
+    out = BagContents(path=path, metadata=metadata or {})
+    with open(bag_file(path), "rb") as stream:
+        try:
+            reader = make_reader(stream, decoder_factories=[DecoderFactory()])
+            reader.get_summary()
+            _collect(out, reader.iter_decoded_messages(topics=topics, log_time_order=True))
+            for record in reader.iter_metadata():
+                out.mcap_metadata[record.name] = dict(record.metadata)
+        except (EndOfFile, McapError, struct.error):
+            # No summary (the writer was killed): read the records in file order, up to
+            # the last complete chunk.
+            stream.seek(0)
+            out.recovered = True
+            out.messages.clear()
+            reader = NonSeekingReader(stream, decoder_factories=[DecoderFactory()])
+            try:
+                _collect(out, reader.iter_decoded_messages(topics=topics, log_time_order=False))
+            except (EndOfFile, McapError, struct.error):
+                pass
+    return out
+
+
+def _collect(out, iterator):
+    for schema, channel, message, decoded in iterator:
+        topic = channel.topic
+        out.messages.setdefault(topic, []).append(decoded)
+        out.log_times.setdefault(topic, []).append(message.log_time)
+        out.publish_times.setdefault(topic, []).append(message.publish_time)
+        out.types[topic] = schema.name
+        out.channel_metadata[topic] = dict(channel.metadata)
+        out.schemas[schema.name] = schema.data.decode()
+
+
+def flight_record(contents, limits):
+    """FlightRecord of a bag of the graph (states 0..n, their references and commands).
+
+    The thrust of sample i < n is the one the plant applied over period i (PlantState
+    i+1); the last is the answering command after ``limits``, as in the offline record.
+    """
+    states = {m.sequence: m for m in contents.messages.get("/swqa/plant/state", [])}
+    refs = {m.sequence: m for m in contents.messages.get("/swqa/reference", [])}
+    cmds = {m.sequence: m for m in contents.messages.get("/swqa/controller/command", [])}
+    n = max(states) if states else -1
+    seqs = [s for s in range(n + 1) if s in states and s in refs]
+    if len(seqs) != n + 1 or n < 1:
+        raise ValueError(f"bag {contents.path}: states or references missing "
+                         f"({len(states)} states, {len(refs)} references, last {n})")
+    st = [states[s] for s in seqs]
+    thrust, moment = [], []
+    for s in seqs[:-1]:
+        thrust.append(states[s + 1].thrust)
+        moment.append(states[s + 1].pitch_moment)
+    last = cmds.get(n)
+    t_last, m_last = (limits.apply(last.thrust, last.pitch_moment)[:2] if last is not None
+                      else (np.nan, np.nan))
+    thrust.append(t_last)
+    moment.append(m_last)
+    return FlightRecord(
+        t=np.array([m.t for m in st]),
+        state=np.array([[m.x, m.z, m.x_dot, m.z_dot, m.pitch, m.pitch_rate] for m in st]),
+        ref={f: np.array([getattr(refs[s], _REF_MSG_FIELDS[f]) for s in seqs])
+             for f in REF_FIELDS},
+        thrust=np.array(thrust), moment=np.array(moment))

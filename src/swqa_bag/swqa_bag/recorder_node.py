@@ -1,0 +1,187 @@
+"""recorder: records topics of the graph to a rosbag2 MCAP bag, with raw subscriptions.
+
+It waits for a publisher of every topic it is asked for, subscribes with a QoS matched
+to what the publishers offer (reliable and transient-local when they all are), and,
+once every subscription has matched, publishes a latched ``/swqa/recorder/ready`` so the
+plant can start: nothing is missed at the beginning.
+
+SIGINT or SIGTERM: it keeps taking messages until none has come for ``drain_idle``
+seconds (at most ``drain_max``), writes them, closes the MCAP file and writes
+metadata.yaml, then prints a report (per topic: received, written; lost plant
+sequence numbers; topics that never appeared) and exits 0. The executor is the
+single-threaded one: the events executor cannot deliver message info (receive and send
+times) to a callback.
+"""
+
+import importlib
+import json
+import signal
+import time
+
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
+from rclpy.signals import SignalHandlerOptions
+from std_msgs.msg import Bool
+
+from swqa_bag.bag_writer import COMPRESSIONS, BagWriter, qos_profile_dict
+from swqa_core.errors import ParameterError
+from swqa_graph import topics
+from swqa_graph.parameters import declare
+
+__all__ = ["RecorderNode", "main"]
+
+
+def message_class(type_name):
+    package, _, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{package}.msg"), name)
+
+
+class RecorderNode(Node):
+    def __init__(self):
+        super().__init__("swqa_recorder")
+        self.topic_names = list(declare(self, "topics", list(topics.GRAPH_TOPICS),
+                                        "topics to record (default: every topic of the graph)"))
+        bag = declare(self, "bag", "", "output bag directory (created; must not exist)")
+        chunk_size = declare(self, "chunk_size", 64 * 1024,
+                             "[bytes] MCAP chunk size: the most a SIGKILL can lose")
+        compression = declare(self, "compression", "lz4", "chunk compression: none, lz4, zstd")
+        self.flush_period = declare(self, "flush_period", 0.5,
+                                    "[s] a chunk is closed at least this often")
+        self.drain_idle = declare(self, "drain_idle", 0.3,
+                                  "[s] on stop, quiet time that ends the drain")
+        self.drain_max = declare(self, "drain_max", 5.0, "[s] on stop, longest drain")
+        self.sequence_topic = declare(self, "sequence_topic", topics.PLANT_STATE,
+                                      "topic whose sequence numbers reveal lost messages")
+        scenario = declare(self, "scenario", "", "scenario flown, kept in the bag's custom_data")
+        overrides = declare(self, "scenario_overrides", "{}",
+                            "JSON of the scenario overrides the nodes were given")
+        if not bag:
+            raise ParameterError("parameter bag is required (the output bag directory)")
+        if compression not in COMPRESSIONS:
+            raise ParameterError(f"parameter compression {compression!r} unknown; valid: "
+                                 f"{', '.join(COMPRESSIONS)}")
+        if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1024:
+            raise ParameterError(f"parameter chunk_size must be an integer >= 1024, got {chunk_size!r}")
+        if not self.topic_names or any(not t.startswith("/") for t in self.topic_names):
+            raise ParameterError("parameter topics must list absolute topic names")
+        try:
+            self.writer = BagWriter(bag, chunk_size=chunk_size, compression=compression)
+        except FileExistsError as exc:
+            raise ParameterError(f"parameter bag: {exc}") from None
+        if scenario:
+            self.writer.custom_data = {"swqa.scenario": scenario,
+                                       "swqa.scenario_overrides": overrides}
+        self.subs = {}
+        self.received = {t: 0 for t in self.topic_names}
+        self.lost = 0
+        self.next_sequence = None
+        self.last_message_wall = time.monotonic()
+        self.ready_sent = False
+        self.ready_pub = self.create_publisher(Bool, topics.RECORDER_READY, topics.LATCHED_QOS)
+        self.create_timer(0.02, self.discover)
+        self.create_timer(self.flush_period, self.writer.flush)
+        self.get_logger().info(f"recording {', '.join(self.topic_names)} to {bag}")
+
+    # -- discovery --------------------------------------------------------------------
+    def discover(self):
+        for topic in self.topic_names:
+            if topic in self.subs:
+                continue
+            infos = self.get_publishers_info_by_topic(topic)
+            if not infos:
+                continue
+            type_name = infos[0].topic_type
+            offered = [i.qos_profile for i in infos]
+            reliable = all(q.reliability == ReliabilityPolicy.RELIABLE for q in offered)
+            latched = all(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in offered)
+            qos = QoSProfile(
+                history=HistoryPolicy.KEEP_LAST, depth=max(1000, *(q.depth for q in offered)),
+                reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+                durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+            self.writer.add_topic(topic, type_name, [qos_profile_dict(q) for q in offered])
+            self.subs[topic] = self.create_subscription(
+                message_class(type_name), topic, self._callback(topic), qos, raw=True)
+            self.get_logger().info(f"subscribed {topic} [{type_name}]: "
+                                   f"{topics.describe_qos(qos)}")
+        if not self.ready_sent and len(self.subs) == len(self.topic_names) and all(
+                s.get_publisher_count() > 0 for s in self.subs.values()):
+            self.ready_sent = True
+            self.ready_pub.publish(Bool(data=True))
+            self.get_logger().info("all publishers matched: ready")
+
+    def _callback(self, topic):
+        is_sequenced = topic == self.sequence_topic
+
+        def on_message(data, info):
+            self.received[topic] += 1
+            self.last_message_wall = time.monotonic()
+            self.writer.write(topic, data, info["received_timestamp"],
+                              info["source_timestamp"], self.received[topic])
+            if is_sequenced:
+                self._check_sequence(deserialize_message(data, self.subs[topic].msg_type))
+        return on_message
+
+    def _check_sequence(self, msg):
+        seq = msg.sequence
+        if self.next_sequence is not None and seq > self.next_sequence:
+            self.lost += seq - self.next_sequence
+            self.get_logger().warning(f"lost {seq - self.next_sequence} messages of "
+                                      f"{self.sequence_topic} before sequence {seq}")
+        self.next_sequence = max(seq + 1, self.next_sequence or 0)
+
+    # -- stop -------------------------------------------------------------------------
+    def report(self):
+        written = {t: e["count"] for t, e in self.writer.topics.items()}
+        return {"bag": str(self.writer.bag_dir),
+                "topics": {t: {"received": self.received[t], "written": written.get(t, 0)}
+                           for t in self.topic_names},
+                "lost": self.lost,
+                "missing": [t for t in self.topic_names if t not in self.subs]}
+
+    def close(self):
+        self.writer.close()
+
+
+def main(args=None):
+    stop = {"signal": None}
+
+    def on_signal(signum, _frame):
+        stop["signal"] = signum
+
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+    node = None
+    code = 0
+    try:
+        node = RecorderNode()
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        while stop["signal"] is None and rclpy.ok():
+            executor.spin_once(timeout_sec=0.05)
+        started = time.monotonic()
+        node.last_message_wall = max(node.last_message_wall, started)
+        while (time.monotonic() - node.last_message_wall < node.drain_idle
+               and time.monotonic() - started < node.drain_max):
+            executor.spin_once(timeout_sec=0.02)
+        node.close()
+        report = node.report()
+        for topic in report["missing"]:
+            node.get_logger().warning(f"{topic}: no publisher ever appeared; nothing recorded")
+        node.get_logger().info("stopped: " + json.dumps(report))
+        print("SWQA_RECORDER_REPORT " + json.dumps(report), flush=True)
+    except ParameterError as exc:
+        print(f"[recorder] error: {exc}", flush=True)
+        code = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    raise SystemExit(code)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,1 @@
+"""Scenario runner and analysis tools of the SWQA SIL bench."""

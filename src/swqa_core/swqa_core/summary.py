@@ -1,0 +1,41 @@
+"""Plain-text summary of flight metrics, beside the paper's Table II where it has a value."""
+
+from .paper_values import TABLE_II
+
+__all__ = ["format_metrics"]
+
+_ROWS = (
+    ("iae_y", "IAE of y = [x^, z^] (V.7)", "m", "{:.5f}"),
+    ("iae_dy", "IAE of dy/dt (V.7)", "m/s", "{:.5f}"),
+    ("no_fall", "no fall (docs/no-fall.md)", "", "{}"),
+    ("no_fall_altitude_margin", "  altitude margin vs reference", "m", "{:+.4f}"),
+    ("no_fall_climb_rate_margin", "  sink-rate margin", "m/s", "{:+.4f}"),
+    ("no_fall_start_altitude_margin", "  margin over start altitude", "m", "{:+.4f}"),
+    ("vertical_force_margin", "  min (U - U-bar) / (m g)", "-", "{:+.4f}"),
+    ("max_thrust_over_weight", "max thrust / weight", "-", "{:.4f}"),
+    ("min_thrust", "min thrust", "N", "{:.4f}"),
+    ("alpha_min_deg", "alpha min", "deg", "{:.3f}"),
+    ("alpha_max_deg", "alpha max", "deg", "{:.3f}"),
+    ("alpha_min_after_0_5s_deg", "alpha min after 0.5 s", "deg", "{:.3f}"),
+    ("alpha_max_after_0_5s_deg", "alpha max after 0.5 s", "deg", "{:.3f}"),
+    ("final_speed", "final V", "m/s", "{:.4f}"),
+    ("final_gamma_deg", "final Gamma", "deg", "{:.4f}"),
+    ("altitude_change", "altitude change", "m", "{:.4f}"),
+)
+
+
+def format_metrics(metrics, scenario_name=None):
+    """Lines of a metric table; the paper's value and our relative difference where known."""
+    paper = TABLE_II.get(scenario_name, {})
+    lines = [f"{'metric':34s} {'ours':>12s} {'paper':>10s} {'diff':>8s}  unit"]
+    for key, label, unit, fmt in _ROWS:
+        if key not in metrics:
+            continue
+        ours = fmt.format(metrics[key])
+        if key in paper:
+            ref = paper[key]
+            diff = f"{(metrics[key] - ref) / ref:+.1%}"
+            lines.append(f"{label:34s} {ours:>12s} {ref:>10.5f} {diff:>8s}  {unit}")
+        else:
+            lines.append(f"{label:34s} {ours:>12s} {'':>10s} {'':>8s}  {unit}")
+    return lines
