@@ -12,5 +12,10 @@ if [ -f "$_swqa_root/install/setup.bash" ]; then
   source "$_swqa_root/install/setup.bash"
   export AMENT_PREFIX_PATH="$AMENT_PREFIX_PATH:$VIRTUAL_ENV"
 fi
+# The command-line tools by name (swqa-run, swqa-reproduce, ...): the install space's
+# lib/<pkg> folders, where `ros2 run <pkg> <exe>` finds them on a full ROS install.
+for _swqa_pkg in swqa_bringup swqa_core; do
+  export PATH="$_swqa_root/install/$_swqa_pkg/lib/$_swqa_pkg:$PATH"
+done
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
-unset _swqa_root
+unset _swqa_root _swqa_pkg

@@ -128,7 +128,7 @@ def load_scenario(name_or_path, overrides=None):
     if not aircraft_file.is_absolute():
         near = path.parent / aircraft_file
         aircraft_file = near if near.is_file() else config_dir() / aircraft_file
-    return Scenario(
+    scenario = Scenario(
         name=str(data.get("name", path.stem)),
         description=str(data.get("description", "")),
         source=source,
@@ -144,6 +144,8 @@ def load_scenario(name_or_path, overrides=None):
         no_fall=_wrap(NoFallCriterion.from_mapping, _section(data, "no_fall", source), source),
         raw=data,
     )
+    scenario.disturbance()  # validate the profile now, not at the first step
+    return scenario
 
 
 def _wrap(builder, data, source):

@@ -1,0 +1,98 @@
+"""Shared fixtures: core objects of the paper's scenarios, and a ROS graph harness that
+starts the real node processes on a ROS_DOMAIN_ID of the test's own."""
+
+import os
+import time
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="session")
+def s1():
+    from swqa_core.scenario import load_scenario
+    return load_scenario("S1")
+
+
+@pytest.fixture(scope="session")
+def paper_path(s1):
+    return s1.reference_path()
+
+
+@pytest.fixture(scope="session")
+def model(s1):
+    return s1.model()
+
+
+def _shm_files():
+    return {p.name for p in Path("/dev/shm").glob("*fastrtps*")}
+
+
+@pytest.fixture
+def domain():
+    from swqa_graph.processes import domain_lease
+    with domain_lease() as leased:
+        yield leased
+
+
+@pytest.fixture
+def graph(domain, tmp_path, monkeypatch):
+    """Start node processes; every one is stopped (SIGINT) at the end of the test and
+    the test fails if a Fast DDS shared-memory file of ours is left behind."""
+    from swqa_graph.processes import NodeProcess, clean_shared_memory, ros_env
+    env = ros_env(domain)
+    for key in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE"):
+        monkeypatch.setenv(key, env[key])
+    before = _shm_files()
+
+    class Graph:
+        def __init__(self):
+            self.nodes = []
+            self.env = env
+            self.log_dir = tmp_path / "logs"
+            self.killed = False
+
+        def start(self, label, package, exe, *ros_args):
+            node = NodeProcess(label, package, exe, list(ros_args), env, self.log_dir)
+            self.nodes.append(node)
+            return node
+
+        def stop_all(self):
+            for node in reversed(self.nodes):
+                if node.stop(10.0) == -9:
+                    self.killed = True
+
+    harness = Graph()
+    yield harness
+    harness.stop_all()
+    if harness.killed:
+        clean_shared_memory()
+    time.sleep(0.1)
+    left = _shm_files() - before
+    if not harness.killed:
+        assert not left, f"stale Fast DDS shared memory left behind: {sorted(left)[:5]}"
+
+
+@pytest.fixture
+def probe(graph):
+    """An rclpy node in the test process, on the test's domain (after `graph` set it)."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    rclpy.init()
+    node = Node("test_probe")
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+
+    def spin_until(predicate, timeout):
+        end = time.monotonic() + timeout
+        while not predicate() and time.monotonic() < end:
+            executor.spin_once(timeout_sec=0.02)
+        return predicate()
+
+    node.spin_until = spin_until
+    yield node
+    node.destroy_node()
+    rclpy.try_shutdown()

@@ -1,0 +1,67 @@
+"""Offline closed loop of the paper's scenarios."""
+
+import numpy as np
+import pytest
+
+from swqa_core.metrics import flight_metrics
+from swqa_core.scenario import load_scenario
+from swqa_core.simulate import simulate
+
+
+@pytest.fixture(scope="module")
+def runs():
+    out = {}
+    for name in ("S1", "S2", "S3"):
+        sc = load_scenario(name)
+        model = sc.model()
+        res = simulate(sc, model=model)
+        out[name] = (sc, res, flight_metrics(res.record, model, sc.path.t_N, sc.no_fall))
+    return out
+
+
+def test_s1_flies_the_take_off(runs):
+    _, res, m = runs["S1"]
+    assert m["no_fall"]
+    assert abs(m["alpha_min_after_0_5s_deg"]) <= 10 and abs(m["alpha_max_after_0_5s_deg"]) <= 10
+    assert 0 < m["alpha_min_after_0_5s_deg"]   # a positive angle of attack, as asked
+    assert abs(m["final_speed"] - 15.0) <= 0.1
+    assert abs(m["final_gamma_deg"]) <= 0.5
+    assert m["max_thrust_over_weight"] < 1.4   # "under 40 % above the weight"
+
+
+def test_metrics_by_hand(runs):
+    sc, res, m = runs["S1"]
+    y, dy = res.record.output()
+    t = res.record.t
+    iae = sum(0.5 * (np.linalg.norm(y[i]) + np.linalg.norm(y[i + 1])) * (t[i + 1] - t[i])
+              for i in range(len(t) - 1)) / 5.0
+    assert m["iae_y"] == pytest.approx(iae, rel=1e-12)
+    assert m["final_speed"] == pytest.approx(np.hypot(*res.record.state[-1, 2:4]))
+
+
+def test_disturbance_raises_the_error(runs):
+    assert runs["S2"][2]["iae_y"] > 5 * runs["S1"][2]["iae_y"]
+    assert runs["S3"][2]["iae_y"] > 5 * runs["S1"][2]["iae_y"]
+
+
+def test_deterministic(runs):
+    sc, res, _ = runs["S2"]
+    again = simulate(sc)
+    assert np.array_equal(again.record.state, res.record.state)
+    assert np.array_equal(again.record.thrust, res.record.thrust)
+
+
+def test_actuator_limits_clip_and_report():
+    sc = load_scenario("S2", {"limits": {"thrust_min": 0.0, "thrust_max": 22.0}})
+    res = simulate(sc)
+    applied = res.record.thrust[:-1]
+    assert applied.min() >= 0.0 and applied.max() <= 22.0
+    assert res.clipped.any()
+
+
+def test_frame_switch_rotate_option_changes_only_the_filter():
+    keep = simulate(load_scenario("S2"))
+    rot = simulate(load_scenario("S2", {"filter": {"frame_switch": "rotate"}}))
+    k1 = int(np.searchsorted(keep.record.t, 2.8269))
+    assert np.array_equal(keep.record.state[:k1 + 1], rot.record.state[:k1 + 1])
+    assert not np.array_equal(keep.record.state[-1], rot.record.state[-1])
