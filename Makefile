@@ -30,7 +30,7 @@ test: setup
 	@$(ENV) python -m pytest tests $(PYTEST_ARGS)
 
 reproduce: setup
-	@$(ENV) python -m swqa_core.reproduce --json docs/reproduction.json --markdown docs/reproduction.md
+	@$(ENV) python -m swqa_core.reproduce --json docs/reproduction.json --update-doc docs/reproduction.md
 
 bench: setup
 	@$(ENV) python bench/offline.py && python bench/sil.py && python bench/record.py
