@@ -5,9 +5,10 @@ to what the publishers offer (reliable and transient-local when they all are), a
 once every subscription has matched, publishes a latched ``/swqa/recorder/ready`` so the
 plant can start: nothing is missed at the beginning.
 
-SIGINT or SIGTERM: it keeps taking messages until none has come for ``drain_idle``
-seconds (at most ``drain_max``), writes them, closes the MCAP file and writes
-metadata.yaml, then prints a report (per topic: received, written; lost plant
+SIGINT or SIGTERM: it keeps taking the messages received before the signal (each
+topic's queue is drained until a message received after the signal shows up on it, or
+none has come for ``drain_idle`` seconds; at most ``drain_max``), writes them, closes the
+MCAP file and writes metadata.yaml, then prints a report (per topic: received, written; lost plant
 sequence numbers; topics that never appeared) and exits 0. The executor is the
 single-threaded one: the events executor cannot deliver message info (receive and send
 times) to a callback.
@@ -78,7 +79,9 @@ class RecorderNode(Node):
         self.received = {t: 0 for t in self.topic_names}
         self.lost = 0
         self.next_sequence = None
-        self.last_message_wall = time.monotonic()
+        self.stop_ns = None           # receive time of the stop signal, once stopping
+        self.after_stop = set()       # topics that delivered a message received after it
+        self.last_wall = {}           # topic -> monotonic time of its last message
         self.ready_sent = False
         self.ready_pub = self.create_publisher(Bool, topics.RECORDER_READY, topics.LATCHED_QOS)
         self.create_timer(0.02, self.discover)
@@ -116,8 +119,11 @@ class RecorderNode(Node):
         is_sequenced = topic == self.sequence_topic
 
         def on_message(data, info):
+            self.last_wall[topic] = time.monotonic()
+            if self.stop_ns is not None and info["received_timestamp"] > self.stop_ns:
+                self.after_stop.add(topic)
+                return
             self.received[topic] += 1
-            self.last_message_wall = time.monotonic()
             self.writer.write(topic, data, info["received_timestamp"],
                               info["source_timestamp"], self.received[topic])
             if is_sequenced:
@@ -133,6 +139,18 @@ class RecorderNode(Node):
         self.next_sequence = max(seq + 1, self.next_sequence or 0)
 
     # -- stop -------------------------------------------------------------------------
+    def begin_stop(self):
+        self.stop_ns = time.time_ns()
+        self.stop_wall = time.monotonic()
+
+    def drained(self):
+        now = time.monotonic()
+        if now - self.stop_wall > self.drain_max:
+            return True
+        return all(t in self.after_stop
+                   or now - max(self.last_wall.get(t, 0.0), self.stop_wall) > self.drain_idle
+                   for t in self.subs)
+
     def report(self):
         written = {t: e["count"] for t, e in self.writer.topics.items()}
         return {"bag": str(self.writer.bag_dir),
@@ -162,11 +180,9 @@ def main(args=None):
         executor.add_node(node)
         while stop["signal"] is None and rclpy.ok():
             executor.spin_once(timeout_sec=0.05)
-        started = time.monotonic()
-        node.last_message_wall = max(node.last_message_wall, started)
-        while (time.monotonic() - node.last_message_wall < node.drain_idle
-               and time.monotonic() - started < node.drain_max):
-            executor.spin_once(timeout_sec=0.02)
+        node.begin_stop()
+        while not node.drained():
+            executor.spin_once(timeout_sec=0.01)
         node.close()
         report = node.report()
         for topic in report["missing"]:

@@ -1,0 +1,59 @@
+"""The node graph in lock-step equals the offline simulation of the same scenario."""
+
+import numpy as np
+import pytest
+from swqa_msgs.msg import ControlCommand, ControllerStatus, PlantState
+
+from graph_helpers import start_graph, subscribe, summary
+from swqa_core.scenario import load_scenario
+from swqa_core.simulate import simulate
+from swqa_graph import topics
+
+
+def fly(graph, probe, scenario):
+    states = subscribe(probe, PlantState, topics.PLANT_STATE)
+    commands = subscribe(probe, ControlCommand, topics.COMMAND)
+    statuses = subscribe(probe, ControllerStatus, topics.STATUS)
+    plant = start_graph(graph, scenario)
+    n = load_scenario(scenario).simulation.control_steps
+    assert probe.spin_until(lambda: plant.poll() is not None, 120), plant.output()[-2000:]
+    assert plant.poll() == 0, plant.output()[-2000:]
+    probe.spin_until(lambda: len(commands) >= n + 1 and len(statuses) >= n + 1, 10)
+    graph.stop_all()
+    return states, commands, statuses, plant
+
+
+def as_arrays(states, commands):
+    s = np.array([[m.x, m.z, m.x_dot, m.z_dot, m.pitch, m.pitch_rate] for m in states])
+    c = np.array([[m.thrust, m.pitch_moment, m.rejection_thrust] for m in commands])
+    return s, c
+
+
+@pytest.mark.parametrize("scenario", ["S1", "S2"])
+def test_lockstep_equals_offline(graph, probe, scenario):
+    states, commands, statuses, plant = fly(graph, probe, scenario)
+    sc = load_scenario(scenario)
+    offline = simulate(sc)
+    n = sc.simulation.control_steps
+    assert [m.sequence for m in states] == list(range(n + 1))
+    assert sorted(m.sequence for m in commands) == list(range(n + 1))   # each answered once
+    s, c = as_arrays(states, sorted(commands, key=lambda m: m.sequence))
+    assert np.max(np.abs(s - offline.record.state)) <= 1e-9
+    expected = np.array([[o.thrust, o.moment, o.rejection[0]] for o in offline.outputs])
+    assert np.max(np.abs(c - expected)) <= 1e-9
+    x = np.array([m.incremental_state for m in statuses])
+    assert np.max(np.abs(x - np.array([o.x for o in offline.outputs]))) <= 1e-9
+    info = summary(plant)
+    assert info["periods"] == n and info["rejected"] == 0 and info["late"] == 0
+
+
+def test_two_runs_are_identical(graph, probe):
+    first = fly(graph, probe, "S2")
+    s1, c1 = as_arrays(first[0], first[1])
+    first[0].clear()
+    first[1].clear()
+    graph.nodes.clear()
+    second = fly(graph, probe, "S2")
+    s2, c2 = as_arrays(second[0], second[1])
+    assert s1.shape == s2.shape == (1001, 6)
+    assert np.array_equal(s1, s2) and np.array_equal(c1, c2)

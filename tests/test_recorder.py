@@ -1,0 +1,160 @@
+"""The recorder: rosbag2-compatible MCAP read back by two independent readers; stopping
+by SIGINT loses nothing received; SIGKILL leaves a file readable to its last chunk."""
+
+import dataclasses
+import json
+import signal
+import subprocess
+import time
+
+import numpy as np
+import pytest
+import yaml
+from rosgraph_msgs.msg import Clock
+from swqa_msgs.msg import ControlCommand, PlantState, ReferenceState
+
+from graph_helpers import start_graph, subscribe, summary
+from swqa_bag.bag_reader import read_bag
+from swqa_graph import topics
+from swqa_graph.processes import executable
+
+
+@pytest.fixture(scope="module")
+def s2_bag(tmp_path_factory):
+    bags = tmp_path_factory.mktemp("bags")
+    proc = subprocess.run([str(executable("swqa_bringup", "swqa-run")), "S2", "--bag", "s2",
+                           "--bags-dir", str(bags)], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    return bags / "s2"
+
+
+def _rosbags_read(path):
+    from rosbags.rosbag2 import Reader
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+    store = get_typestore(Stores.ROS2_JAZZY)
+    out = {}
+    with Reader(path) as reader:
+        for conn in reader.connections:
+            store.register(get_types_from_msg(conn.msgdef.data, conn.msgtype))
+        for conn, stamp, raw in reader.messages():
+            out.setdefault(conn.topic, []).append((stamp, store.deserialize_cdr(raw, conn.msgtype)))
+    return out
+
+
+def _fields(msg):
+    """Field names of a rosbags message (a dataclass); no header, no constants."""
+    return [f.name for f in dataclasses.fields(msg)
+            if f.name != "header" and not f.name.startswith("_") and not f.name.isupper()]
+
+
+def test_two_readers_agree(s2_bag):
+    ours = read_bag(s2_bag)
+    theirs = _rosbags_read(s2_bag)
+    assert set(ours.messages) == set(theirs) == set(topics.GRAPH_TOPICS)
+    for topic, msgs in ours.messages.items():
+        assert len(msgs) == len(theirs[topic]) == 1001
+        assert ours.log_times[topic] == [stamp for stamp, _ in theirs[topic]]
+        for a, (_, b) in zip(msgs[::50], theirs[topic][::50]):
+            for name in _fields(b):
+                va, vb = getattr(a, name), getattr(b, name)
+                if hasattr(vb, "sec"):
+                    va, vb = (va.sec, va.nanosec), (vb.sec, vb.nanosec)
+                assert np.array_equal(np.asarray(va), np.asarray(vb)), (topic, name)
+
+
+def test_bag_layout_is_rosbag2(s2_bag):
+    meta = yaml.safe_load((s2_bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert meta["storage_identifier"] == "mcap" and meta["version"] == 9
+    assert meta["relative_file_paths"] == ["s2_0.mcap"]
+    assert meta["message_count"] == 5 * 1001
+    contents = read_bag(s2_bag)
+    for entry in meta["topics_with_message_count"]:
+        tm = entry["topic_metadata"]
+        assert entry["message_count"] == contents.count(tm["name"])
+        assert tm["serialization_format"] == "cdr" and tm["type_description_hash"].startswith("RIHS01_")
+        channel = contents.channel_metadata[tm["name"]]
+        assert channel["topic_type_hash"] == tm["type_description_hash"]
+        assert yaml.safe_load(channel["offered_qos_profiles"])[0]["reliability"] == "reliable"
+    assert "serialized_metadata" in contents.mcap_metadata["rosbag2"]
+    schema = contents.schemas["swqa_msgs/msg/PlantState"]
+    assert "=" * 80 + "\nMSG: std_msgs/Header" in schema and "MSG: builtin_interfaces/Time" in schema
+    assert meta["custom_data"]["swqa.scenario"] == "S2"
+
+
+def test_type_hashes_match_ros(s2_bag):
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+    contents = read_bag(s2_bag)
+    store = get_typestore(Stores.ROS2_JAZZY)
+    for topic, type_name in contents.types.items():
+        store.register(get_types_from_msg(contents.schemas[type_name], type_name))
+        assert store.hash_rihs01(type_name) == contents.channel_metadata[topic]["topic_type_hash"]
+
+
+def _recorded_graph(graph, probe, bag, scenario="S2"):
+    received = {t: subscribe(probe, cls, t) for t, cls in (
+        (topics.PLANT_STATE, PlantState), (topics.REFERENCE, ReferenceState),
+        (topics.COMMAND, ControlCommand))}
+    clock = []
+    probe.create_subscription(Clock, topics.CLOCK, clock.append, topics.CLOCK_QOS)
+    recorder = graph.start("recorder", "swqa_bag", "recorder", "-p", f"bag:={bag}",
+                           "-p", "flush_period:=0.2")
+    plant = start_graph(graph, scenario, "-p", "mode:=realtime", "-p", "wait_for_recorder:=true",
+                        subscribers=3)
+    return recorder, plant, received
+
+
+def test_sigint_mid_run_keeps_everything_received(graph, probe, tmp_path):
+    bag = tmp_path / "cut"
+    recorder, plant, received = _recorded_graph(graph, probe, bag)
+    states = received[topics.PLANT_STATE]
+    assert probe.spin_until(lambda: len(states) >= 500, 30)
+    before = {t: [m.sequence for m in msgs] for t, msgs in received.items()}
+    recorder.send(signal.SIGINT)
+    assert recorder.wait(20) == 0
+    report = summary(recorder, "SWQA_RECORDER_REPORT")
+    contents = read_bag(bag)
+    assert not contents.recovered
+    for topic, seqs in before.items():
+        in_bag = {m.sequence for m in contents.messages[topic]}
+        assert set(seqs) <= in_bag, topic
+        assert contents.count(topic) == report["topics"][topic]["written"]
+    assert contents.count(topics.PLANT_STATE) < 1001          # really cut mid-run
+    meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    counts = {e["topic_metadata"]["name"]: e["message_count"] for e in meta["topics_with_message_count"]}
+    assert counts == {t: contents.count(t) for t in counts}
+    assert meta["message_count"] == sum(counts.values())
+    assert report["lost"] == 0
+
+
+def test_sigkill_leaves_a_readable_file(graph, probe, tmp_path):
+    bag = tmp_path / "killed"
+    recorder, plant, received = _recorded_graph(graph, probe, bag)
+    states = received[topics.PLANT_STATE]
+    assert probe.spin_until(lambda: len(states) >= 400, 30)
+    seen = len(states)
+    recorder.send(signal.SIGKILL)
+    recorder.wait(10)
+    graph.killed = True
+    contents = read_bag(bag)
+    assert contents.recovered
+    seqs = [m.sequence for m in contents.messages[topics.PLANT_STATE]]
+    assert seqs == list(range(len(seqs)))                     # a clean prefix, no holes
+    # Everything up to the last complete chunk: at most one flush period (0.2 s = 40
+    # states) plus one chunk's worth behind what the probe had seen.
+    assert seen - 120 <= len(seqs) <= seen + 40
+    assert not (bag / "metadata.yaml").exists()
+
+
+def test_topic_that_never_appears(graph, tmp_path):
+    bag = tmp_path / "empty"
+    recorder = graph.start("recorder", "swqa_bag", "recorder", "-p", f"bag:={bag}",
+                           "-p", "topics:=['/swqa/never']")
+    time.sleep(2.0)
+    assert recorder.poll() is None
+    recorder.send(signal.SIGINT)
+    assert recorder.wait(20) == 0
+    out = recorder.output()
+    assert "/swqa/never: no publisher ever appeared" in out
+    report = json.loads(out.split("SWQA_RECORDER_REPORT ", 1)[1].splitlines()[0])
+    assert report["missing"] == ["/swqa/never"]
+    assert read_bag(bag).messages == {}
