@@ -11,19 +11,21 @@ none has come for ``drain_idle`` seconds; at most ``drain_max``), writes them, c
 MCAP file and writes metadata.yaml, then prints a report (per topic: received, written; lost plant
 sequence numbers; topics that never appeared) and exits 0. The executor is the
 single-threaded one: the events executor cannot deliver message info (receive and send
-times) to a callback.
+times) to a callback, and it takes one message per wait: after each wait the recorder
+takes every pending message of every subscription in one go (``take_pending``), which
+multiplies its throughput (bench/record.py).
 """
 
 import importlib
 import json
 import signal
+import struct
 import time
 
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rclpy.serialization import deserialize_message
 from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Bool
 
@@ -33,6 +35,16 @@ from swqa_graph import topics
 from swqa_graph.parameters import declare
 
 __all__ = ["RecorderNode", "main"]
+
+
+def header_sequence(data):
+    """The ``uint64 sequence`` that follows ``std_msgs/Header`` in a CDR message (our
+    PlantState): read in place, without deserializing the message."""
+    little = data[1] == 1                       # encapsulation: CDR_LE = 0x0001
+    body = memoryview(data)[4:]
+    strlen = struct.unpack_from("<I" if little else ">I", body, 8)[0]
+    offset = (12 + strlen + 7) & ~7             # uint64 aligned to 8 after the string
+    return struct.unpack_from("<Q" if little else ">Q", body, offset)[0]
 
 
 def message_class(type_name):
@@ -76,6 +88,7 @@ class RecorderNode(Node):
             self.writer.custom_data = {"swqa.scenario": scenario,
                                        "swqa.scenario_overrides": overrides}
         self.subs = {}
+        self.handlers = {}
         self.received = {t: 0 for t in self.topic_names}
         self.lost = 0
         self.next_sequence = None
@@ -105,8 +118,9 @@ class RecorderNode(Node):
                 reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
                 durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
             self.writer.add_topic(topic, type_name, [qos_profile_dict(q) for q in offered])
+            self.handlers[topic] = self._callback(topic)
             self.subs[topic] = self.create_subscription(
-                message_class(type_name), topic, self._callback(topic), qos, raw=True)
+                message_class(type_name), topic, self.handlers[topic], qos, raw=True)
             self.get_logger().info(f"subscribed {topic} [{type_name}]: "
                                    f"{topics.describe_qos(qos)}")
         if not self.ready_sent and len(self.subs) == len(self.topic_names) and all(
@@ -127,11 +141,24 @@ class RecorderNode(Node):
             self.writer.write(topic, data, info["received_timestamp"],
                               info["source_timestamp"], self.received[topic])
             if is_sequenced:
-                self._check_sequence(deserialize_message(data, self.subs[topic].msg_type))
+                self._check_sequence(header_sequence(data))
         return on_message
 
-    def _check_sequence(self, msg):
-        seq = msg.sequence
+    def take_pending(self):
+        """Take and record every message already waiting in the subscriptions."""
+        taken = 0
+        for topic, sub in self.subs.items():
+            handler = self.handlers[topic]
+            with sub.handle:
+                while True:
+                    item = sub.handle.take_message(sub.msg_type, True)
+                    if item is None:
+                        break
+                    handler(*item)
+                    taken += 1
+        return taken
+
+    def _check_sequence(self, seq):
         if self.next_sequence is not None and seq > self.next_sequence:
             self.lost += seq - self.next_sequence
             self.get_logger().warning(f"lost {seq - self.next_sequence} messages of "
@@ -180,9 +207,12 @@ def main(args=None):
         executor.add_node(node)
         while stop["signal"] is None and rclpy.ok():
             executor.spin_once(timeout_sec=0.05)
+            while node.take_pending():
+                pass
         node.begin_stop()
         while not node.drained():
             executor.spin_once(timeout_sec=0.01)
+            node.take_pending()
         node.close()
         report = node.report()
         for topic in report["missing"]:

@@ -59,6 +59,7 @@ class LongitudinalModel:
         self._c = params.mean_chord
         self._arm = params.static_margin_arm
         self._coef = (a.CL0, a.CL1, a.CD0, a.CD1, a.CD2, a.CM0, a.CM1)
+        self._derivative = self._build_derivative()
 
     # -- aerodynamics -------------------------------------------------------------------
     def forces(self, speed, alpha):
@@ -93,27 +94,40 @@ class LongitudinalModel:
     # -- dynamics -------------------------------------------------------------------
     def derivative(self, state, thrust, moment_cmd, dist_x=0.0, dist_z=0.0):
         """ds/dt for thrust F [N], pitch moment Tq [N m], disturbance (dx, dz) [m/s^2]."""
-        _, _, xd, zd, theta, theta_d = state
-        v2 = xd * xd + zd * zd
-        speed = math.sqrt(v2)
-        if speed > 0.0:
-            cos_g = xd / speed
-            sin_g = -zd / speed
-        else:
-            cos_g, sin_g = 1.0, 0.0
-        alpha = wrap_angle(theta - math.atan2(sin_g, cos_g))
+        return self._derivative(state, thrust, moment_cmd, dist_x, dist_z)
+
+    def _build_derivative(self):
+        # A closure over the constants: local names are the fastest lookups in CPython,
+        # and this function is called four times per RK4 step.
         cl0, cl1, cd0, cd1, cd2, cm0, cm1 = self._coef
-        qs = self._half_rho_s * v2
-        lift = qs * (cl0 + cl1 * alpha)
-        drag = qs * (cd0 + cd1 * alpha + cd2 * alpha * alpha)
-        aero_m = qs * self._c * (cm0 + cm1 * alpha)
-        inv_m = 1.0 / self._m
-        return (xd, zd,
-                -(cos_g * drag + sin_g * lift) * inv_m + thrust * math.cos(theta) * inv_m + dist_x,
-                -(-sin_g * drag + cos_g * lift) * inv_m + self._g
-                - thrust * math.sin(theta) * inv_m + dist_z,
-                theta_d,
-                (moment_cmd + aero_m + self._arm * lift) / self._iy)
+        half_rho_s, chord, arm = self._half_rho_s, self._c, self._arm
+        inv_m, g, inv_iy = 1.0 / self._m, self._g, 1.0 / self._iy
+        sqrt, atan2, cos, sin, pi = math.sqrt, math.atan2, math.cos, math.sin, math.pi
+
+        def derivative(state, thrust, moment_cmd, dist_x=0.0, dist_z=0.0):
+            _, _, xd, zd, theta, theta_d = state
+            v2 = xd * xd + zd * zd
+            speed = sqrt(v2)
+            if speed > 0.0:
+                cos_g = xd / speed
+                sin_g = -zd / speed
+            else:
+                cos_g, sin_g = 1.0, 0.0
+            alpha = theta - atan2(sin_g, cos_g)
+            if not -pi < alpha <= pi:
+                alpha = wrap_angle(alpha)
+            qs = half_rho_s * v2
+            lift = qs * (cl0 + cl1 * alpha)
+            drag = qs * (cd0 + cd1 * alpha + cd2 * alpha * alpha)
+            aero_m = qs * chord * (cm0 + cm1 * alpha)
+            f_m = thrust * inv_m
+            return (xd, zd,
+                    -(cos_g * drag + sin_g * lift) * inv_m + f_m * cos(theta) + dist_x,
+                    -(-sin_g * drag + cos_g * lift) * inv_m + g - f_m * sin(theta) + dist_z,
+                    theta_d,
+                    (moment_cmd + aero_m + arm * lift) * inv_iy)
+
+        return derivative
 
 
 def rk4_hold(model, state, t0, thrust, moment, disturbance, step, count):
@@ -121,23 +135,36 @@ def rk4_hold(model, state, t0, thrust, moment, disturbance, step, count):
 
     ``disturbance(t) -> (dx, dz)`` [m/s^2] is evaluated at the RK4 stage times; pass
     ``None`` for no disturbance. Returns the final state tuple. The command (thrust [N],
-    moment [N m]) is constant over the interval: a zero-order hold.
+    moment [N m]) is constant over the interval: a zero-order hold. Written out per
+    component: this loop is most of the offline run time.
     """
-    f = model.derivative
-    s = state
+    f = model._derivative
+    x, z, xd, zd, th, thd = state
     h = step
     half = 0.5 * h
     sixth = h / 6.0
+    d_end = disturbance(t0) if disturbance is not None else (0.0, 0.0)
     for i in range(count):
         t = t0 + i * h
         if disturbance is None:
-            d0 = dm = d1 = (0.0, 0.0)
+            d0 = dm = d1 = d_end
         else:
-            d0, dm, d1 = disturbance(t), disturbance(t + half), disturbance(t + h)
-        k1 = f(s, thrust, moment, d0[0], d0[1])
-        k2 = f(tuple(a + half * b for a, b in zip(s, k1)), thrust, moment, dm[0], dm[1])
-        k3 = f(tuple(a + half * b for a, b in zip(s, k2)), thrust, moment, dm[0], dm[1])
-        k4 = f(tuple(a + h * b for a, b in zip(s, k3)), thrust, moment, d1[0], d1[1])
-        s = tuple(a + sixth * (b1 + 2.0 * b2 + 2.0 * b3 + b4)
-                  for a, b1, b2, b3, b4 in zip(s, k1, k2, k3, k4))
-    return s
+            d0, dm, d1 = d_end, disturbance(t + half), disturbance(t + h)
+            d_end = d1
+        a1, b1, c1, e1, g1, k1 = f((x, z, xd, zd, th, thd), thrust, moment, d0[0], d0[1])
+        a2, b2, c2, e2, g2, k2 = f((x + half * a1, z + half * b1, xd + half * c1,
+                                    zd + half * e1, th + half * g1, thd + half * k1),
+                                   thrust, moment, dm[0], dm[1])
+        a3, b3, c3, e3, g3, k3 = f((x + half * a2, z + half * b2, xd + half * c2,
+                                    zd + half * e2, th + half * g2, thd + half * k2),
+                                   thrust, moment, dm[0], dm[1])
+        a4, b4, c4, e4, g4, k4 = f((x + h * a3, z + h * b3, xd + h * c3,
+                                    zd + h * e3, th + h * g3, thd + h * k3),
+                                   thrust, moment, d1[0], d1[1])
+        x += sixth * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        z += sixth * (b1 + 2.0 * b2 + 2.0 * b3 + b4)
+        xd += sixth * (c1 + 2.0 * c2 + 2.0 * c3 + c4)
+        zd += sixth * (e1 + 2.0 * e2 + 2.0 * e3 + e4)
+        th += sixth * (g1 + 2.0 * g2 + 2.0 * g3 + g4)
+        thd += sixth * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    return (x, z, xd, zd, th, thd)

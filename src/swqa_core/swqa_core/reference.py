@@ -169,6 +169,8 @@ class ReferencePath:
         if t <= 0.0:
             return (0.0, 0.0) if t == 0.0 else self._integral(0.0, t)
         j = min(int(t / self._cell), len(self._grid_x) - 2)
+        if t == j * self._cell:      # on the grid (every 200 Hz tick of a 5 s path)
+            return self._grid_x[j], self._grid_z[j]
         dx, dz = self._integral(j * self._cell, t)
         return self._grid_x[j] + dx, self._grid_z[j] + dz
 

@@ -1,0 +1,45 @@
+"""Offline closed-loop speed: median wall time of one S2 run (5 s of flight, RK4 at 1 kHz,
+control at 200 Hz) over 20 runs, and runs per second. The design is made once and is not
+timed; the reference samples, the plant and the controller are.
+
+    python bench/offline.py [--runs 20] [--scenario S2]
+"""
+
+import argparse
+import statistics
+import time
+
+from swqa_core.scenario import load_scenario
+from swqa_core.simulate import simulate
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--runs", type=int, default=20)
+    parser.add_argument("--scenario", default="S2")
+    args = parser.parse_args()
+    sc = load_scenario(args.scenario)
+    model = sc.model()
+    path = sc.reference_path(model)
+    started = time.perf_counter()
+    design = sc.controller_design(path)
+    design_time = time.perf_counter() - started
+    simulate(sc, design, path, model)   # warm-up
+    times = []
+    for _ in range(args.runs):
+        started = time.perf_counter()
+        simulate(sc, design, path, model)
+        times.append(time.perf_counter() - started)
+    median = statistics.median(times)
+    flight = sc.simulation.duration
+    print(f"scenario {args.scenario}: {sc.simulation.control_steps} control steps, "
+          f"{sc.simulation.control_steps * sc.simulation.substeps} RK4 steps")
+    print(f"design (once):          {design_time * 1e3:8.2f} ms")
+    print(f"one run, median of {args.runs}: {median * 1e3:8.2f} ms  (min {min(times) * 1e3:.2f},"
+          f" max {max(times) * 1e3:.2f})")
+    print(f"runs per second:        {1.0 / median:8.2f}")
+    print(f"faster than real time:  {flight / median:8.1f} x   (target >= 100 x, <= 50 ms)")
+
+
+if __name__ == "__main__":
+    main()
