@@ -18,4 +18,6 @@ for _swqa_pkg in swqa_bringup swqa_core; do
   export PATH="$_swqa_root/install/$_swqa_pkg/lib/$_swqa_pkg:$PATH"
 done
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
+# Short reliability timers of Fast DDS (config/fastdds.xml explains why).
+export FASTRTPS_DEFAULT_PROFILES_FILE="$_swqa_root/config/fastdds.xml"
 unset _swqa_root _swqa_pkg

@@ -30,6 +30,24 @@ def _shm_files():
     return {p.name for p in Path("/dev/shm").glob("*fastrtps*")}
 
 
+def _mapped_shm():
+    """Fast DDS shared-memory files some live process still maps (in use, not stale)."""
+    used = set()
+    for maps in Path("/proc").glob("[0-9]*/maps"):
+        try:
+            text = maps.read_text()
+        except OSError:
+            continue
+        used.update(_base(line.rsplit("/", 1)[-1]) for line in text.splitlines()
+                    if "/dev/shm/" in line)
+    return used
+
+
+def _base(name):
+    """The segment a Fast DDS file belongs to: fastrtps_X for fastrtps_X_el, sem.fastrtps_X_mutex."""
+    return name.removeprefix("sem.").removesuffix("_mutex").removesuffix("_el")
+
+
 @pytest.fixture
 def domain():
     from swqa_graph.processes import domain_lease
@@ -70,7 +88,8 @@ def graph(domain, tmp_path, monkeypatch):
     if harness.killed:
         clean_shared_memory()
     time.sleep(0.1)
-    left = _shm_files() - before
+    mapped = _mapped_shm()
+    left = {f for f in _shm_files() - before if _base(f) not in mapped}
     if not harness.killed:
         assert not left, f"stale Fast DDS shared memory left behind: {sorted(left)[:5]}"
 

@@ -24,6 +24,7 @@ def fly(graph, probe, scenario):
 
 
 def as_arrays(states, commands):
+    commands = sorted(commands, key=lambda m: m.sequence)
     s = np.array([[m.x, m.z, m.x_dot, m.z_dot, m.pitch, m.pitch_rate] for m in states])
     c = np.array([[m.thrust, m.pitch_moment, m.rejection_thrust] for m in commands])
     return s, c
@@ -37,7 +38,7 @@ def test_lockstep_equals_offline(graph, probe, scenario):
     n = sc.simulation.control_steps
     assert [m.sequence for m in states] == list(range(n + 1))
     assert sorted(m.sequence for m in commands) == list(range(n + 1))   # each answered once
-    s, c = as_arrays(states, sorted(commands, key=lambda m: m.sequence))
+    s, c = as_arrays(states, commands)
     assert np.max(np.abs(s - offline.record.state)) <= 1e-9
     expected = np.array([[o.thrust, o.moment, o.rejection[0]] for o in offline.outputs])
     assert np.max(np.abs(c - expected)) <= 1e-9
@@ -55,5 +56,8 @@ def test_two_runs_are_identical(graph, probe):
     graph.nodes.clear()
     second = fly(graph, probe, "S2")
     s2, c2 = as_arrays(second[0], second[1])
+    assert [m.sequence for m in second[0]] == list(range(1001)), second[3].output()[-1500:]
     assert s1.shape == s2.shape == (1001, 6)
-    assert np.array_equal(s1, s2) and np.array_equal(c1, c2)
+    assert c1.shape == c2.shape == (1001, 3)
+    assert np.array_equal(s1, s2)
+    assert np.array_equal(c1, c2), np.argwhere(c1 != c2)[:5]

@@ -16,5 +16,8 @@ setup(
     maintainer_email="swqa-sil@example.com",
     description="Record ROS 2 topics to rosbag2-compatible MCAP bags, read and replay them, without rosbag2.",
     license="Apache-2.0",
-    entry_points={"console_scripts": ["recorder = swqa_bag.recorder_node:main"]},
+    entry_points={"console_scripts": [
+        "recorder = swqa_bag.recorder_node:main",
+        "player = swqa_bag.player_node:main",
+    ]},
 )

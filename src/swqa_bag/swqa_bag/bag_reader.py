@@ -16,7 +16,7 @@ from mcap_ros2.decoder import DecoderFactory
 
 from swqa_core.metrics import REF_FIELDS, FlightRecord
 
-__all__ = ["BagContents", "read_bag", "bag_file", "flight_record"]
+__all__ = ["BagContents", "RawBag", "read_bag", "read_raw", "bag_file", "flight_record"]
 
 # ReferenceSample attribute -> ReferenceState field (the subset a FlightRecord needs).
 _REF_MSG_FIELDS = {"X": "x", "Z": "z", "X_dot": "x_dot", "Z_dot": "z_dot", "Z_ddot": "z_ddot",
@@ -83,6 +83,29 @@ def read_bag(path, topics=None):
             except (EndOfFile, McapError, struct.error):
                 pass
     return out
+
+
+@dataclass
+class RawBag:
+    """Serialized messages of a bag in log-time order: [(topic, log_time_ns, cdr bytes)]."""
+
+    messages: list
+    types: dict          # topic -> type name
+    qos: dict            # topic -> offered QoS profiles (list of dicts)
+
+
+def read_raw(path):
+    """The bag's messages undecoded, for playing them back."""
+    messages, types, qos = [], {}, {}
+    with open(bag_file(path), "rb") as stream:
+        reader = make_reader(stream)
+        for schema, channel, message in reader.iter_messages(log_time_order=True):
+            messages.append((channel.topic, message.log_time, message.data))
+            types[channel.topic] = schema.name
+            if channel.topic not in qos:
+                text = channel.metadata.get("offered_qos_profiles", "")
+                qos[channel.topic] = yaml.safe_load(text) if text else []
+    return RawBag(messages, types, qos)
 
 
 def _collect(out, iterator):

@@ -33,6 +33,7 @@ from swqa_bag.bag_writer import COMPRESSIONS, BagWriter, qos_profile_dict
 from swqa_core.errors import ParameterError
 from swqa_graph import topics
 from swqa_graph.parameters import declare
+from swqa_graph.spin import use_project_dds_profile
 
 __all__ = ["RecorderNode", "main"]
 
@@ -196,6 +197,7 @@ def main(args=None):
     def on_signal(signum, _frame):
         stop["signal"] = signum
 
+    use_project_dds_profile()
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     signal.signal(signal.SIGINT, on_signal)
     signal.signal(signal.SIGTERM, on_signal)

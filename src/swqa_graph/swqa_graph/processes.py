@@ -48,8 +48,20 @@ def ros_env(domain, base=None):
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     env["ROS_DOMAIN_ID"] = str(domain)
     env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
+    profile = _dds_profile()
+    if profile:
+        env.setdefault("FASTRTPS_DEFAULT_PROFILES_FILE", profile)
     env["PYTHONUNBUFFERED"] = "1"
     return env
+
+
+def _dds_profile():
+    try:
+        from swqa_core.config_paths import config_dir
+        path = config_dir() / "fastdds.xml"
+    except FileNotFoundError:
+        return None
+    return str(path) if path.is_file() else None
 
 
 def executable(package, name):

@@ -5,6 +5,7 @@ ping-pong here, but its ``spin()`` busy-loops and ignores signals: it is driven 
 ``spin_once(timeout_sec=...)`` in a loop instead.
 """
 
+import os
 import sys
 
 import rclpy
@@ -13,7 +14,21 @@ from rclpy.experimental import EventsExecutor
 
 from swqa_core.errors import SwqaError
 
-__all__ = ["run_node", "StopRequested"]
+__all__ = ["run_node", "StopRequested", "use_project_dds_profile"]
+
+
+def use_project_dds_profile():
+    """Point Fast DDS at config/fastdds.xml (short reliability timers) unless the user chose
+    a profile file already. Must run before rclpy.init()."""
+    if "FASTRTPS_DEFAULT_PROFILES_FILE" in os.environ:
+        return
+    try:
+        from swqa_core.config_paths import config_dir
+        path = config_dir() / "fastdds.xml"
+    except FileNotFoundError:
+        return
+    if path.is_file():
+        os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(path)
 
 
 class StopRequested(Exception):
@@ -30,6 +45,7 @@ def run_node(factory, args=None, name="node"):
     A SwqaError (invalid parameter, failed design) raised while creating the node is
     printed with the parameter's name and gives exit code 2.
     """
+    use_project_dds_profile()
     rclpy.init(args=args)
     node = None
     code = 0

@@ -64,6 +64,7 @@ class PlantNode(Node):
         self.last_valid_wall = time.monotonic()
         self.pending = None             # command answering the current state
         self.recorder_ready = False
+        self.complete_since = None
         self.state_wall = time.monotonic()
         self.tick_walls = []
         self.progress_every = max(1, int(round(0.25 * sim.control_rate)))  # every 0.25 s
@@ -108,6 +109,13 @@ class PlantNode(Node):
                                          "wait for the recorder's ready signal before starting")
         self.start_timeout = declare(self, "start_timeout", 30.0,
                                      "[s] how long to wait for the graph before giving up")
+        self.start_settle = declare(
+            self, "start_settle", 0.2,
+            "[s] wait after the graph is complete, so readers finish matching too")
+        if isinstance(self.start_settle, bool) or not isinstance(self.start_settle, (int, float)) \
+                or not 0.0 <= self.start_settle < 60.0:
+            raise ParameterError(f"parameter start_settle must be in [0, 60) s, "
+                                 f"got {self.start_settle!r}")
         for name in ("command_timeout", "realtime_factor", "start_timeout"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0 \
@@ -141,11 +149,18 @@ class PlantNode(Node):
             return
         missing = self._missing()
         if missing:
+            self.complete_since = None
             if time.monotonic() - self.start_wall > self.start_timeout:
                 self.get_logger().error("graph incomplete after start_timeout: missing "
                                         + "; ".join(missing))
                 self.exit_code = 3
                 self.finished = True
+            return
+        # Matching is asynchronous on each side: the writers see the readers now; give
+        # the readers a moment to see the writers before the first sample.
+        if self.complete_since is None:
+            self.complete_since = time.monotonic()
+        if time.monotonic() - self.complete_since < self.start_settle:
             return
         self.started = True
         self.gate_timer.cancel()

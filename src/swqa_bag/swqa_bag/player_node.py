@@ -1,0 +1,162 @@
+"""player: publishes a rosbag2 MCAP bag's topics, as serialized CDR, without rosbag2.
+
+Modes (``mode``):
+  ``timed``      each message at its recorded log time, scaled by ``rate`` (1.0 = as
+                 recorded, 2.0 = twice as fast);
+  ``lock_step``  as fast as the subscribers accept: after each message the player waits
+                 until every reliable subscriber has acknowledged it, so nothing is dropped.
+Messages go out in log-time order across topics. ``topics`` selects (default: every
+topic but /clock), ``remap`` renames (``["/from:=/to"]``), ``clock`` also plays the bag's
+/clock. Before the first message the player waits for ``min_subscribers`` subscribers on
+every played topic (at most ``wait_timeout`` seconds). Each topic is offered with the QoS
+the bag recorded for it. At the end it prints a report and exits 0.
+"""
+
+import json
+import time
+
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.duration import Duration
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from swqa_bag.bag_reader import read_raw
+from swqa_bag.recorder_node import message_class
+from swqa_core.errors import ParameterError
+from swqa_graph.parameters import declare
+from swqa_graph.spin import use_project_dds_profile
+
+__all__ = ["PlayerNode", "main", "qos_from_profiles"]
+
+MODES = ("timed", "lock_step")
+
+
+def qos_from_profiles(profiles):
+    """The QoS to offer for a topic, from the bag's offered_qos_profiles (list of dicts)."""
+    if not profiles:
+        return QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+    p = profiles[0]
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST, depth=max(int(p.get("depth", 10) or 10), 1000),
+        reliability=(ReliabilityPolicy.BEST_EFFORT if p.get("reliability") == "best_effort"
+                     else ReliabilityPolicy.RELIABLE),
+        durability=(DurabilityPolicy.TRANSIENT_LOCAL if p.get("durability") == "transient_local"
+                    else DurabilityPolicy.VOLATILE))
+
+
+class PlayerNode(Node):
+    def __init__(self):
+        super().__init__("swqa_player")
+        bag = declare(self, "bag", "", "bag directory (or .mcap file) to play")
+        self.mode = declare(self, "mode", "timed", "timed (recorded timing x rate) or lock_step")
+        self.rate = declare(self, "rate", 1.0, "[-] playback speed factor in timed mode")
+        wanted = declare(self, "topics", [""], "topics to play (default: all but /clock)")
+        remaps = declare(self, "remap", [""], "renames, as '/from:=/to'")
+        self.clock = declare(self, "clock", False, "also play the bag's /clock")
+        self.min_subscribers = declare(self, "min_subscribers", 1,
+                                       "[-] subscribers each topic needs before the start")
+        self.wait_timeout = declare(self, "wait_timeout", 30.0, "[s] longest wait for them")
+        self.ack_timeout = declare(self, "ack_timeout", 5.0, "[s] lock_step: longest wait for acks")
+        if not bag:
+            raise ParameterError("parameter bag is required")
+        if self.mode not in MODES:
+            raise ParameterError(f"parameter mode {self.mode!r} unknown; valid: {', '.join(MODES)}")
+        if not (isinstance(self.rate, (int, float)) and self.rate > 0):
+            raise ParameterError(f"parameter rate must be positive, got {self.rate!r}")
+        renames = {}
+        for item in (r for r in remaps if r):
+            if ":=" not in item:
+                raise ParameterError(f"parameter remap: {item!r} is not '/from:=/to'")
+            src, dst = item.split(":=", 1)
+            renames[src] = dst
+        try:
+            self.contents = read_raw(bag)
+        except (OSError, ValueError) as exc:
+            raise ParameterError(f"parameter bag: cannot read {bag}: {exc}") from None
+        selected = [t for t in wanted if t] or [
+            t for t in self.contents.types if t != "/clock" or self.clock]
+        if self.clock and "/clock" not in selected and "/clock" in self.contents.types:
+            selected.append("/clock")
+        missing = [t for t in selected if t not in self.contents.types]
+        if missing:
+            raise ParameterError(f"parameter topics: not in the bag: {', '.join(missing)}")
+        self.publishers_ = {}
+        for topic in selected:
+            qos = qos_from_profiles(self.contents.qos.get(topic))
+            self.publishers_[topic] = self.create_publisher(
+                message_class(self.contents.types[topic]), renames.get(topic, topic), qos)
+        self.queue = [m for m in self.contents.messages if m[0] in self.publishers_]
+        self.sent = {t: 0 for t in selected}
+        self.unacked = 0
+        self.get_logger().info(f"playing {len(self.queue)} messages of {', '.join(selected)} "
+                               f"({self.mode}, rate {self.rate:g})")
+
+    def wait_for_subscribers(self, executor):
+        end = time.monotonic() + self.wait_timeout
+        while time.monotonic() < end:
+            if all(p.get_subscription_count() >= self.min_subscribers
+                   for p in self.publishers_.values()):
+                return True
+            executor.spin_once(timeout_sec=0.02)
+        lacking = [t for t, p in self.publishers_.items()
+                   if p.get_subscription_count() < self.min_subscribers]
+        self.get_logger().warning(f"starting without subscribers on {', '.join(lacking)}")
+        return False
+
+    def play(self, executor):
+        self.wait_for_subscribers(executor)
+        if not self.queue:
+            return
+        start_wall = time.monotonic()
+        start_log = self.queue[0][1]
+        ack = Duration(seconds=self.ack_timeout)
+        for topic, log_time, data in self.queue:
+            if self.mode == "timed":
+                due = start_wall + (log_time - start_log) * 1e-9 / self.rate
+                while True:
+                    now = time.monotonic()
+                    if now >= due:
+                        break
+                    time.sleep(min(due - now, 0.002))
+            pub = self.publishers_[topic]
+            pub.publish(data)
+            self.sent[topic] += 1
+            if self.mode == "lock_step" and not pub.wait_for_all_acked(ack):
+                self.unacked += 1
+        self.wall = time.monotonic() - start_wall
+
+    def report(self):
+        return {"sent": self.sent, "unacked": self.unacked, "wall_time": getattr(self, "wall", 0.0)}
+
+
+def main(args=None):
+    use_project_dds_profile()
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = PlayerNode()
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        node.play(executor)
+        report = node.report()
+        node.get_logger().info("done: " + json.dumps(report))
+        print("SWQA_PLAYER_REPORT " + json.dumps(report), flush=True)
+        end = time.monotonic() + 0.3   # let reliable samples reach late readers
+        while time.monotonic() < end:
+            executor.spin_once(timeout_sec=0.05)
+    except ParameterError as exc:
+        print(f"[player] error: {exc}", flush=True)
+        code = 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        code = 0
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    raise SystemExit(code)
+
+
+if __name__ == "__main__":
+    main()
