@@ -7,7 +7,7 @@ STAMP := $(VENV)/.requirements.stamp
 ENV := source scripts/env.sh &&
 PYTEST_ARGS ?=
 
-.PHONY: setup build demo test reproduce bench report clean
+.PHONY: setup build demo test reproduce figures golden bench clean
 
 setup: $(STAMP) build
 
@@ -31,6 +31,15 @@ test: setup
 
 reproduce: setup
 	@$(ENV) python -m swqa_core.reproduce --json docs/reproduction.json --update-doc docs/reproduction.md
+
+# docs/figures: S1, S2, S3 flown through the graph, then the paper's Fig. 2 and Fig. 3.
+figures: setup
+	@$(ENV) for s in S1 S2 S3; do swqa-run $$s --bag docs_$$s --overwrite > /dev/null || exit 1; done; \
+	    swqa-report bags/docs_S1 bags/docs_S2 bags/docs_S3 --out docs/figures
+
+# The small S2 bag the tests replay (bags/golden/S2).
+golden: setup
+	@$(ENV) swqa-run S2 --bags-dir bags/golden --bag S2 --overwrite
 
 bench: setup
 	@$(ENV) python bench/offline.py && python bench/sil.py && python bench/record.py

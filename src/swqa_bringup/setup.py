@@ -16,5 +16,9 @@ setup(
     maintainer_email="swqa-sil@example.com",
     description="Scenario runner and analysis tools of the SWQA SIL bench.",
     license="Apache-2.0",
-    entry_points={"console_scripts": ["swqa-run = swqa_bringup.runner:main"]},
+    entry_points={"console_scripts": [
+        "swqa-run = swqa_bringup.runner:main",
+        "swqa-replay-check = swqa_bringup.replay_check:main",
+        "swqa-report = swqa_bringup.report:main",
+    ]},
 )

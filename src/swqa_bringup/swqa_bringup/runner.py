@@ -28,7 +28,7 @@ from swqa_core.scenario import load_scenario
 from swqa_core.summary import format_metrics
 from swqa_graph.processes import NodeProcess, clean_shared_memory, domain_lease, ros_env
 
-__all__ = ["main", "run_scenario", "parse_overrides"]
+__all__ = ["main", "run_scenario", "parse_overrides", "ros_parameter_args"]
 
 
 def parse_overrides(items):
@@ -43,7 +43,8 @@ def parse_overrides(items):
     return out
 
 
-def _ros_args(overrides):
+def ros_parameter_args(overrides):
+    """``-p section.key:=value`` arguments of a {section: {key: value}} mapping."""
     args = []
     for section, values in overrides.items():
         for key, value in values.items():
@@ -79,7 +80,7 @@ def run_scenario(scenario_name, bag_dir, overrides=None, realtime=False, timeout
     log_dir = Path(log_dir or result.bag.parent / f".{result.bag.name}_logs")
     if log_dir.exists():
         shutil.rmtree(log_dir)
-    common = ["-p", f"scenario:={scenario_name}", *_ros_args(overrides)]
+    common = ["-p", f"scenario:={scenario_name}", *ros_parameter_args(overrides)]
     with domain_lease() as domain:
         env = ros_env(domain)
         recorder = NodeProcess("recorder", "swqa_bag", "recorder", [

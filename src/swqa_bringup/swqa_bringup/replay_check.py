@@ -1,0 +1,137 @@
+"""swqa-replay-check: replay a bag's references and plant states into a fresh controller
+and compare its commands with the recorded ones.
+
+    swqa-replay-check bags/<name> [--set section.key=value ...] [--tolerance 1e-9]
+
+The controller is configured from the scenario stored in the bag (plus ``--set``), the
+bag player feeds it /swqa/reference and /swqa/plant/state in lock-step, and every
+command it answers is compared field by field with the command recorded for the same
+sequence number. Identical for an unchanged controller: exit 0. Otherwise a report of
+the largest difference per field and the first time it exceeds the tolerance, exit 1.
+"""
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+import time
+
+from swqa_bag.bag_reader import read_bag
+from swqa_bringup.bag_scenario import bag_scenario
+from swqa_bringup.runner import ros_parameter_args, parse_overrides
+from swqa_core.errors import ParameterError
+from swqa_graph import topics
+from swqa_graph.processes import NodeProcess, domain_lease, ros_env
+
+__all__ = ["main", "compare_commands", "COMMAND_FIELDS"]
+
+COMMAND_FIELDS = ("thrust", "pitch_moment", "trim_thrust", "trim_pitch_moment",
+                  "feedback_thrust", "feedback_pitch_moment", "rejection_thrust",
+                  "rejection_pitch_moment")
+
+
+def compare_commands(recorded, replayed, times, tolerance):
+    """Per field: largest |difference| and the first time [s] it exceeds ``tolerance``.
+
+    ``recorded``/``replayed`` map sequence -> command; ``times`` sequence -> t [s].
+    """
+    report = {"missing": sorted(set(recorded) - set(replayed)),
+              "extra": sorted(set(replayed) - set(recorded)), "fields": {}}
+    for name in COMMAND_FIELDS:
+        worst, first = 0.0, None
+        for seq in sorted(set(recorded) & set(replayed)):
+            diff = abs(getattr(replayed[seq], name) - getattr(recorded[seq], name))
+            worst = max(worst, diff)
+            if diff > tolerance and first is None:
+                first = times.get(seq)
+        report["fields"][name] = {"max_abs_diff": worst, "first_exceeds_at": first}
+    report["ok"] = (not report["missing"] and not report["extra"]
+                    and all(f["first_exceeds_at"] is None for f in report["fields"].values()))
+    return report
+
+
+def replay(bag, extra, timeout=120.0):
+    """Run the controller against the bag; return (recorded, replayed, times)."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from swqa_msgs.msg import ControlCommand
+
+    contents = read_bag(bag, topics=[topics.COMMAND, topics.PLANT_STATE])
+    name, overrides, _ = bag_scenario(contents, extra)
+    recorded = {m.sequence: m for m in contents.messages.get(topics.COMMAND, [])}
+    times = {m.sequence: m.t for m in contents.messages.get(topics.PLANT_STATE, [])}
+    replayed = {}
+    with domain_lease() as domain, tempfile.TemporaryDirectory() as logs:
+        env = ros_env(domain)
+        os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE",
+                                                 "FASTRTPS_DEFAULT_PROFILES_FILE") if k in env})
+        rclpy.init()
+        node = Node("swqa_replay_check")
+        node.create_subscription(ControlCommand, topics.COMMAND,
+                                 lambda m: replayed.setdefault(m.sequence, m), topics.DATA_QOS)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        controller = NodeProcess("controller", "swqa_controller", "controller_node",
+                                 ["-p", f"scenario:={name}", *ros_parameter_args(overrides)], env, logs)
+        player = None
+        try:
+            end = time.monotonic() + timeout
+            while node.count_publishers(topics.COMMAND) < 1 and time.monotonic() < end:
+                if controller.poll() is not None:
+                    raise RuntimeError("controller failed:\n" + controller.output()[-2000:])
+                executor.spin_once(timeout_sec=0.05)
+            player = NodeProcess("player", "swqa_bag", "player", [
+                "-p", f"bag:={bag}", "-p", "mode:=lock_step",
+                "-p", f"topics:=['{topics.REFERENCE}', '{topics.PLANT_STATE}']"], env, logs)
+            while time.monotonic() < end and len(replayed) < len(recorded):
+                executor.spin_once(timeout_sec=0.05)
+                if player.poll() not in (None, 0):
+                    raise RuntimeError("player failed:\n" + player.output()[-2000:])
+                if player.poll() == 0 and controller.poll() is not None:
+                    break
+            settle = time.monotonic() + 0.5
+            while time.monotonic() < settle:
+                executor.spin_once(timeout_sec=0.05)
+        finally:
+            for proc in (player, controller):
+                if proc is not None:
+                    proc.stop()
+            node.destroy_node()
+            rclpy.try_shutdown()
+    return recorded, replayed, times
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="swqa-replay-check", description=__doc__.split("\n\n")[0])
+    parser.add_argument("bag")
+    parser.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE",
+                        help="change the replayed controller (repeatable)")
+    parser.add_argument("--tolerance", type=float, default=1e-9)
+    parser.add_argument("--json", help="also write the report to this file")
+    args = parser.parse_args(argv)
+    try:
+        extra = parse_overrides(args.set)
+        recorded, replayed, times = replay(args.bag, extra)
+    except (ParameterError, ValueError, FileNotFoundError, RuntimeError) as exc:
+        print(f"swqa-replay-check: {exc}", file=sys.stderr)
+        return 2
+    report = compare_commands(recorded, replayed, times, args.tolerance)
+    print(f"replayed {len(replayed)} of {len(recorded)} recorded commands of {args.bag}"
+          f" (tolerance {args.tolerance:g})")
+    print(f"{'field':24s} {'max |diff|':>12s}  first above tolerance")
+    for name, f in report["fields"].items():
+        at = "-" if f["first_exceeds_at"] is None else f"t = {f['first_exceeds_at']:.3f} s"
+        print(f"{name:24s} {f['max_abs_diff']:12.3e}  {at}")
+    if report["missing"]:
+        print(f"not answered: {len(report['missing'])} (first {report['missing'][:5]})")
+    if args.json:
+        with open(args.json, "w") as out:
+            json.dump(report, out, indent=2)
+    print("IDENTICAL" if report["ok"] else "DIFFERENT")
+    return 0 if report["ok"] else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,168 @@
+"""swqa-report: the paper's Fig. 2 and Fig. 3 from one or more bags, and a metrics table.
+
+    swqa-report bags/S1 bags/S2 bags/S3 --out docs/figures [--labels S1 S2 S3]
+
+Reads the bags with the mcap library (no ROS) and writes, in ``--out``:
+  fig2a_position.png       -Z vs X, with the reference -Z-bar vs X-bar
+  fig2b_output.png         ||y|| vs X-bar,  y = [x^, z^]
+  fig2c_output_rate.png    ||dy/dt|| vs X-bar
+  fig2d_pitch_error.png    theta = Theta - Theta-bar vs X-bar
+  fig3a_forces.png         weight, thrust, lift, drag vs X-bar
+  fig3b_pitch_moment.png   nominal Tq-bar and applied Tq vs X-bar
+  fig3c_alpha.png          nominal alpha-bar and actual alpha vs X-bar
+  fig2.png, fig3.png       the panels side by side
+  metrics.md, metrics.json the flight metrics of each bag (swqa_core.metrics)
+One line style per bag, as in the paper (dashed red, dash-dotted blue, solid black, ...).
+"""
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from swqa_bag.bag_reader import flight_record, read_bag  # noqa: E402
+from swqa_bringup.bag_scenario import bag_scenario  # noqa: E402
+from swqa_core.metrics import flight_metrics  # noqa: E402
+from swqa_graph import topics  # noqa: E402
+
+__all__ = ["main", "load_flight", "PANELS"]
+
+STYLES = [("tab:red", "--"), ("tab:blue", "-."), ("black", "-"), ("tab:green", ":"),
+          ("tab:purple", (0, (5, 1, 1, 1))), ("tab:orange", (0, (1, 1)))]
+PANELS = ("fig2a_position", "fig2b_output", "fig2c_output_rate", "fig2d_pitch_error",
+          "fig3a_forces", "fig3b_pitch_moment", "fig3c_alpha")
+
+
+def load_flight(bag):
+    """Series of one bag for the figures, and its metrics."""
+    contents = read_bag(bag)
+    name, _, scenario = bag_scenario(contents)
+    model = scenario.model()
+    record = flight_record(contents, scenario.limits)
+    metrics = flight_metrics(record, model, scenario.path.t_N, scenario.no_fall)
+    states = sorted(contents.messages[topics.PLANT_STATE], key=lambda m: m.sequence)
+    commands = {m.sequence: m for m in contents.messages.get(topics.COMMAND, [])}
+    y, dy = record.output()
+    theta = np.array([math.remainder(a - b, 2 * math.pi)
+                      for a, b in zip(record.state[:, 4], record.ref["theta"])])
+    return {
+        "name": name, "metrics": metrics, "weight": model.params.weight,
+        "x_ref": record.ref["X"], "x": record.state[:, 0],
+        "h": -record.state[:, 1], "h_ref": -record.ref["Z"],
+        "y": np.linalg.norm(y, axis=1), "dy": np.linalg.norm(dy, axis=1), "theta": theta,
+        "thrust": record.thrust, "lift": np.array([m.lift for m in states]),
+        "drag": np.array([m.drag for m in states]),
+        "moment_ref": record.ref["moment"],
+        "moment": np.array([commands[m.sequence].pitch_moment if m.sequence in commands
+                            else np.nan for m in states]),
+        "alpha_ref": np.degrees(record.ref["alpha"]),
+        "alpha": np.degrees([m.angle_of_attack for m in states]),
+    }
+
+
+def _panel(ax, name, flights, labels):
+    for i, (f, label) in enumerate(zip(flights, labels)):
+        color, style = STYLES[i % len(STYLES)]
+        xr = f["x_ref"]
+        if name == "fig2a_position":
+            if i == 0:
+                ax.plot(xr, f["h_ref"], color="0.6", lw=3, alpha=0.6, label="reference")
+            ax.plot(f["x"], f["h"], color=color, ls=style, label=label)
+            ax.set(xlabel="X [m]", ylabel="-Z [m]", title="(a) position in the vertical plane")
+        elif name == "fig2b_output":
+            ax.plot(xr, f["y"], color=color, ls=style, label=label)
+            ax.set(xlabel="X-bar [m]", ylabel="||y|| [m]", title="(b) norm of the output y")
+        elif name == "fig2c_output_rate":
+            ax.plot(xr, f["dy"], color=color, ls=style, label=label)
+            ax.set(xlabel="X-bar [m]", ylabel="||dy/dt|| [m/s]", title="(c) norm of dy/dt")
+        elif name == "fig2d_pitch_error":
+            ax.plot(xr, np.degrees(f["theta"]), color=color, ls=style, label=label)
+            ax.set(xlabel="X-bar [m]", ylabel="theta [deg]", title="(d) incremental pitch angle")
+        elif name == "fig3a_forces":
+            if i == 0:
+                ax.plot(xr, np.full_like(xr, f["weight"]), color="tab:red", ls=":", label="weight")
+            ax.plot(xr, f["thrust"], color=color, ls="-", label=f"thrust {label}")
+            ax.plot(xr, f["lift"], color=color, ls="-.", label=f"lift {label}")
+            ax.plot(xr, f["drag"], color=color, ls="--", label=f"drag {label}")
+            ax.set(xlabel="X-bar [m]", ylabel="force [N]", title="(a) weight, thrust, lift, drag")
+        elif name == "fig3b_pitch_moment":
+            ax.plot(xr, f["moment_ref"], color=color, ls=":", label=f"nominal {label}")
+            ax.plot(xr, f["moment"], color=color, ls="-", lw=0.8, label=f"applied {label}")
+            ax.set(xlabel="X-bar [m]", ylabel="pitch moment [N m]", title="(b) pitch moment input")
+        elif name == "fig3c_alpha":
+            ax.plot(xr, f["alpha_ref"], color=color, ls=":", label=f"nominal {label}")
+            ax.plot(xr, f["alpha"], color=color, ls="-", lw=0.8, label=f"actual {label}")
+            ax.set(xlabel="X-bar [m]", ylabel="alpha [deg]", title="(c) angle of attack")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+
+
+def write_figures(flights, labels, out):
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name in PANELS:
+        fig, ax = plt.subplots(figsize=(6.4, 4.2), dpi=110)
+        _panel(ax, name, flights, labels)
+        fig.tight_layout()
+        fig.savefig(out / f"{name}.png")
+        plt.close(fig)
+        written.append(out / f"{name}.png")
+    for combo, names, shape in (("fig2", PANELS[:4], (2, 2)), ("fig3", PANELS[4:], (1, 3))):
+        fig, axes = plt.subplots(*shape, figsize=(12, 8) if shape == (2, 2) else (16, 4.6),
+                                 dpi=100)
+        for ax, name in zip(np.ravel(axes), names):
+            _panel(ax, name, flights, labels)
+        fig.tight_layout()
+        fig.savefig(out / f"{combo}.png")
+        plt.close(fig)
+        written.append(out / f"{combo}.png")
+    return written
+
+
+def metrics_table(flights, labels):
+    keys = list(flights[0]["metrics"])
+    lines = ["| metric | " + " | ".join(labels) + " |", "|---|" + "---|" * len(labels)]
+    for key in keys:
+        cells = []
+        for f in flights:
+            v = f["metrics"][key]
+            cells.append(str(v) if isinstance(v, bool) else f"{v:.6g}")
+        lines.append(f"| {key} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="swqa-report", description=__doc__.split("\n\n")[0])
+    parser.add_argument("bags", nargs="+")
+    parser.add_argument("--out", required=True, help="output directory")
+    parser.add_argument("--labels", nargs="+", help="one label per bag (default: scenario)")
+    args = parser.parse_args(argv)
+    try:
+        flights = [load_flight(b) for b in args.bags]
+    except (OSError, ValueError, KeyError) as exc:
+        print(f"swqa-report: {exc}", file=sys.stderr)
+        return 2
+    labels = args.labels or [f["name"] for f in flights]
+    if len(labels) != len(flights):
+        print("swqa-report: give one label per bag", file=sys.stderr)
+        return 2
+    out = Path(args.out)
+    written = write_figures(flights, labels, out)
+    (out / "metrics.md").write_text("\n".join(metrics_table(flights, labels)) + "\n")
+    (out / "metrics.json").write_text(json.dumps(
+        {label: f["metrics"] for label, f in zip(labels, flights)}, indent=2))
+    for path in written:
+        print(path)
+    print(out / "metrics.md")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,112 @@
+"""The bag player, the replay-into-controller check and the report, on the golden S2 bag."""
+
+import json
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from rosgraph_msgs.msg import Clock
+from swqa_msgs.msg import ControlCommand, ControllerStatus, PlantState, ReferenceState
+
+from swqa_bag.bag_reader import read_raw
+from swqa_bringup.report import PANELS
+from swqa_graph import topics
+from swqa_graph.processes import executable
+
+ROOT = Path(__file__).resolve().parents[1]
+GOLDEN = ROOT / "bags" / "golden" / "S2"
+TYPES = {topics.REFERENCE: ReferenceState, topics.PLANT_STATE: PlantState,
+         topics.COMMAND: ControlCommand, topics.STATUS: ControllerStatus, topics.CLOCK: Clock}
+
+
+def test_golden_bag_is_small_and_complete():
+    size = sum(p.stat().st_size for p in GOLDEN.iterdir())
+    assert size < 2 * 1024 * 1024
+    raw = read_raw(GOLDEN)
+    assert set(raw.types) == set(topics.GRAPH_TOPICS) and len(raw.messages) == 5 * 1001
+
+
+def _play(graph, probe, *args):
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    got = {t: [] for t in TYPES}
+    arrivals = {t: [] for t in TYPES}
+    import time
+    for topic, cls in TYPES.items():
+        def on(data, t=topic):
+            got[t].append(bytes(data))
+            arrivals[t].append(time.monotonic())
+        qos = topics.CLOCK_QOS if topic == topics.CLOCK else QoSProfile(
+            depth=2000, reliability=ReliabilityPolicy.RELIABLE)
+        probe.create_subscription(cls, topic, on, qos, raw=True)
+    player = graph.start("player", "swqa_bag", "player", "-p", f"bag:={GOLDEN}", "-p", "clock:=true",
+                         "-p", "min_subscribers:=1", *args)
+    assert probe.spin_until(lambda: player.poll() is not None, 120), player.output()[-1500:]
+    assert player.poll() == 0, player.output()[-1500:]
+    probe.spin_until(lambda: False, 0.5)
+    return got, arrivals
+
+
+def test_lock_step_stream_equals_the_bag(graph, probe):
+    got, _ = _play(graph, probe, "-p", "mode:=lock_step")
+    raw = read_raw(GOLDEN)
+    for topic in TYPES:
+        expected = [bytes(d) for t, _, d in raw.messages if t == topic]
+        assert got[topic] == expected, topic
+
+
+def test_timed_playback_keeps_the_intervals(graph, probe):
+    """Rate 1.0: each PlantState inter-arrival within 5 ms of the recorded interval, and
+    the median within 0.5 ms (stated tolerance; the recorded run lasted about 1 s)."""
+    got, arrivals = _play(graph, probe, "-p", "mode:=timed", "-p", "rate:=1.0")
+    raw = read_raw(GOLDEN)
+    recorded = np.diff([lt for t, lt, _ in raw.messages if t == topics.PLANT_STATE]) * 1e-9
+    played = np.diff(arrivals[topics.PLANT_STATE])
+    assert len(played) == len(recorded) == 1000
+    err = np.abs(played - recorded)
+    assert np.median(err) <= 0.5e-3 and np.percentile(err, 99) <= 5e-3, (np.median(err), err.max())
+
+
+def _check(*args):
+    return subprocess.run([str(executable("swqa_bringup", "swqa-replay-check")), str(GOLDEN), *args],
+                          capture_output=True, text=True, timeout=300)
+
+
+def test_replay_check_passes_on_the_golden_bag():
+    proc = _check()
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "replayed 1001 of 1001" in proc.stdout and "IDENTICAL" in proc.stdout
+
+
+def test_replay_check_fails_when_a_gain_is_perturbed(tmp_path):
+    out = tmp_path / "report.json"
+    proc = _check("--set", "design.R=[0.06, 1.0]", "--json", str(out))
+    assert proc.returncode == 1 and "DIFFERENT" in proc.stdout
+    report = json.loads(out.read_text())
+    assert report["fields"]["thrust"]["max_abs_diff"] > 1e-3
+    assert report["fields"]["thrust"]["first_exceeds_at"] == pytest.approx(0.005)
+    assert report["fields"]["trim_thrust"]["first_exceeds_at"] is None
+
+
+def test_report_writes_every_panel_and_the_runner_metrics(tmp_path):
+    bags = tmp_path / "bags"
+    summaries = {}
+    for name in ("S1", "S3"):
+        out = tmp_path / f"{name}.json"
+        proc = subprocess.run([str(executable("swqa_bringup", "swqa-run")), name, "--bag", name,
+                               "--bags-dir", str(bags), "--json", str(out)],
+                              capture_output=True, text=True, timeout=300)
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        summaries[name] = json.loads(out.read_text())["metrics"]
+    figs = tmp_path / "figs"
+    proc = subprocess.run([str(executable("swqa_bringup", "swqa-report")), str(bags / "S1"),
+                           str(bags / "S3"), "--out", str(figs)], capture_output=True, text=True,
+                          timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    for panel in PANELS:
+        png = figs / f"{panel}.png"
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
+    table = json.loads((figs / "metrics.json").read_text())
+    assert table == summaries
+    text = (figs / "metrics.md").read_text()
+    assert f"| iae_y | {summaries['S1']['iae_y']:.6g} | {summaries['S3']['iae_y']:.6g} |" in text
