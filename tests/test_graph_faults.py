@@ -2,6 +2,7 @@
 
 import math
 import time
+from pathlib import Path
 
 import pytest
 from swqa_msgs.msg import ControlCommand, PlantState
@@ -61,3 +62,13 @@ def test_plant_rejects_bad_commands_and_fails_safe(graph, probe):
     assert first_stale.thrust == pytest.approx(1.6 * 9.81)    # hover failsafe
     assert all(math.isfinite(v) for m in states for v in (m.x, m.z, m.pitch, m.airspeed))
     assert states[1].thrust == 15.7 and not states[1].command_stale
+
+
+def test_params_file_configures_a_node(graph):
+    root = Path(__file__).resolve().parents[1]
+    node = graph.start("controller", "swqa_controller", "controller_node",
+                       "--params-file", str(root / "config" / "ros_params.yaml"))
+    end = time.monotonic() + 30
+    while "Beard-Jones" not in node.output() and time.monotonic() < end:
+        time.sleep(0.1)
+    assert "scenario S2: A-bar printed" in node.output() and "Beard-Jones on" in node.output()

@@ -14,7 +14,7 @@ def fly(graph, probe, scenario):
     states = subscribe(probe, PlantState, topics.PLANT_STATE)
     commands = subscribe(probe, ControlCommand, topics.COMMAND)
     statuses = subscribe(probe, ControllerStatus, topics.STATUS)
-    plant = start_graph(graph, scenario)
+    plant = start_graph(graph, scenario, probe=probe)
     n = load_scenario(scenario).simulation.control_steps
     assert probe.spin_until(lambda: plant.poll() is not None, 120), plant.output()[-2000:]
     assert plant.poll() == 0, plant.output()[-2000:]
@@ -36,8 +36,8 @@ def test_lockstep_equals_offline(graph, probe, scenario):
     sc = load_scenario(scenario)
     offline = simulate(sc)
     n = sc.simulation.control_steps
-    assert [m.sequence for m in states] == list(range(n + 1))
-    assert sorted(m.sequence for m in commands) == list(range(n + 1))   # each answered once
+    assert [m.sequence for m in states] == list(range(n + 1)), "states"
+    assert sorted(m.sequence for m in commands) == list(range(n + 1)), "commands"  # once each
     s, c = as_arrays(states, commands)
     assert np.max(np.abs(s - offline.record.state)) <= 1e-9
     expected = np.array([[o.thrust, o.moment, o.rejection[0]] for o in offline.outputs])

@@ -99,7 +99,7 @@ def _recorded_graph(graph, probe, bag, scenario="S2"):
     recorder = graph.start("recorder", "swqa_bag", "recorder", "-p", f"bag:={bag}",
                            "-p", "flush_period:=0.2")
     plant = start_graph(graph, scenario, "-p", "mode:=realtime", "-p", "wait_for_recorder:=true",
-                        subscribers=3)
+                        subscribers=3, probe=probe)
     return recorder, plant, received
 
 

@@ -110,3 +110,23 @@ def test_report_writes_every_panel_and_the_runner_metrics(tmp_path):
     assert table == summaries
     text = (figs / "metrics.md").read_text()
     assert f"| iae_y | {summaries['S1']['iae_y']:.6g} | {summaries['S3']['iae_y']:.6g} |" in text
+
+
+def test_player_selects_and_remaps_topics(graph, probe):
+    got = []
+    probe.create_subscription(PlantState, "/replayed/state", got.append, topics.DATA_QOS)
+    other = []
+    probe.create_subscription(ReferenceState, topics.REFERENCE, other.append, topics.DATA_QOS)
+    player = graph.start("player", "swqa_bag", "player", "-p", f"bag:={GOLDEN}",
+                         "-p", "mode:=timed", "-p", "rate:=4.0",
+                         "-p", f"topics:=['{topics.PLANT_STATE}']",
+                         "-p", f"remap:=['{topics.PLANT_STATE}:=/replayed/state']")
+    assert probe.spin_until(lambda: player.poll() is not None, 60)
+    probe.spin_until(lambda: len(got) >= 1001, 5)
+    assert [m.sequence for m in got] == list(range(1001)) and other == []
+
+
+def test_player_rejects_a_topic_not_in_the_bag(graph):
+    player = graph.start("player", "swqa_bag", "player", "-p", f"bag:={GOLDEN}",
+                         "-p", "topics:=['/nope']")
+    assert player.wait(30) == 2 and "/nope" in player.output()

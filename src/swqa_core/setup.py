@@ -24,5 +24,6 @@ setup(
     license="Apache-2.0",
     entry_points={"console_scripts": [
         "swqa-reproduce = swqa_core.reproduce:main",
+        "swqa-simulate = swqa_core.simulate_cli:main",
     ]},
 )

@@ -15,17 +15,16 @@ the bag recorded for it. At the end it prints a report and exits 0.
 import json
 import time
 
-import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-from rclpy.node import Node
 from rclpy.duration import Duration
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from swqa_bag.bag_reader import read_raw
 from swqa_bag.recorder_node import message_class
 from swqa_core.errors import ParameterError
 from swqa_graph.parameters import declare
-from swqa_graph.spin import use_project_dds_profile
+from swqa_graph.spin import run_node
 
 __all__ = ["PlayerNode", "main", "qos_from_profiles"]
 
@@ -130,32 +129,21 @@ class PlayerNode(Node):
         return {"sent": self.sent, "unacked": self.unacked, "wall_time": getattr(self, "wall", 0.0)}
 
 
+def play_once(node, executor):
+    """Play the bag, print the report, give late readers a moment, and finish."""
+    node.play(executor)
+    report = node.report()
+    node.get_logger().info("done: " + json.dumps(report))
+    print("SWQA_PLAYER_REPORT " + json.dumps(report), flush=True)
+    end = time.monotonic() + 0.3   # reliable samples still on their way to late readers
+    while time.monotonic() < end:
+        executor.spin_once(timeout_sec=0.05)
+    return 0
+
+
 def main(args=None):
-    use_project_dds_profile()
-    rclpy.init(args=args)
-    node = None
-    code = 0
-    try:
-        node = PlayerNode()
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
-        node.play(executor)
-        report = node.report()
-        node.get_logger().info("done: " + json.dumps(report))
-        print("SWQA_PLAYER_REPORT " + json.dumps(report), flush=True)
-        end = time.monotonic() + 0.3   # let reliable samples reach late readers
-        while time.monotonic() < end:
-            executor.spin_once(timeout_sec=0.05)
-    except ParameterError as exc:
-        print(f"[player] error: {exc}", flush=True)
-        code = 2
-    except (KeyboardInterrupt, ExternalShutdownException):
-        code = 0
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    raise SystemExit(code)
+    raise SystemExit(run_node(PlayerNode, args=args, name="player", body=play_once,
+                              executor_class=SingleThreadedExecutor))
 
 
 if __name__ == "__main__":

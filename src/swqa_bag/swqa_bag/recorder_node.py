@@ -26,14 +26,13 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Bool
 
 from swqa_bag.bag_writer import COMPRESSIONS, BagWriter, qos_profile_dict
 from swqa_core.errors import ParameterError
 from swqa_graph import topics
 from swqa_graph.parameters import declare
-from swqa_graph.spin import use_project_dds_profile
+from swqa_graph.spin import run_node
 
 __all__ = ["RecorderNode", "main"]
 
@@ -191,44 +190,36 @@ class RecorderNode(Node):
         self.writer.close()
 
 
-def main(args=None):
+def record_until_signal(node, executor):
+    """Record until SIGINT/SIGTERM, drain, close the bag, print the report."""
     stop = {"signal": None}
 
     def on_signal(signum, _frame):
         stop["signal"] = signum
 
-    use_project_dds_profile()
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     signal.signal(signal.SIGINT, on_signal)
     signal.signal(signal.SIGTERM, on_signal)
-    node = None
-    code = 0
-    try:
-        node = RecorderNode()
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
-        while stop["signal"] is None and rclpy.ok():
-            executor.spin_once(timeout_sec=0.05)
-            while node.take_pending():
-                pass
-        node.begin_stop()
-        while not node.drained():
-            executor.spin_once(timeout_sec=0.01)
-            node.take_pending()
-        node.close()
-        report = node.report()
-        for topic in report["missing"]:
-            node.get_logger().warning(f"{topic}: no publisher ever appeared; nothing recorded")
-        node.get_logger().info("stopped: " + json.dumps(report))
-        print("SWQA_RECORDER_REPORT " + json.dumps(report), flush=True)
-    except ParameterError as exc:
-        print(f"[recorder] error: {exc}", flush=True)
-        code = 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    raise SystemExit(code)
+    while stop["signal"] is None and rclpy.ok():
+        executor.spin_once(timeout_sec=0.05)
+        while node.take_pending():
+            pass
+    node.begin_stop()
+    while not node.drained():
+        executor.spin_once(timeout_sec=0.01)
+        node.take_pending()
+    node.close()
+    report = node.report()
+    for topic in report["missing"]:
+        node.get_logger().warning(f"{topic}: no publisher ever appeared; nothing recorded")
+    node.get_logger().info("stopped: " + json.dumps(report))
+    print("SWQA_RECORDER_REPORT " + json.dumps(report), flush=True)
+    return 0
+
+
+def main(args=None):
+    raise SystemExit(run_node(RecorderNode, args=args, name="recorder",
+                              body=record_until_signal, executor_class=SingleThreadedExecutor,
+                              ros_signal_handlers=False))
 
 
 if __name__ == "__main__":

@@ -19,28 +19,15 @@ import time
 from datetime import datetime
 from pathlib import Path
 
-import yaml
 
 from swqa_bag.bag_reader import flight_record, read_bag
 from swqa_core.errors import ParameterError
 from swqa_core.metrics import flight_metrics
-from swqa_core.scenario import load_scenario
+from swqa_core.scenario import load_scenario, parse_overrides
 from swqa_core.summary import format_metrics
 from swqa_graph.processes import NodeProcess, clean_shared_memory, domain_lease, ros_env
 
 __all__ = ["main", "run_scenario", "parse_overrides", "ros_parameter_args"]
-
-
-def parse_overrides(items):
-    """``["design.abar=paper", "filter.enabled=false"]`` -> {section: {key: value}}."""
-    out = {}
-    for item in items or ():
-        if "=" not in item or "." not in item.split("=", 1)[0]:
-            raise ParameterError(f"--set {item!r}: expected section.key=value")
-        key, value = item.split("=", 1)
-        section, name = key.split(".", 1)
-        out.setdefault(section, {})[name] = yaml.safe_load(value)
-    return out
 
 
 def ros_parameter_args(overrides):
@@ -201,14 +188,22 @@ def main(argv=None):
             return 2
         shutil.rmtree(bag_dir)
 
+    tty = sys.stdout.isatty()
+    last = {"t": -1.0}
+
     def progress(t, total):
-        print(f"\r  flying {args.scenario}: t = {t:5.2f} / {total:g} s", end="", flush=True)
+        if tty:
+            print(f"\r  flying {args.scenario}: t = {t:5.2f} / {total:g} s", end="", flush=True)
+        elif t - last["t"] >= 1.0 or t >= total:
+            last["t"] = t
+            print(f"  flying {args.scenario}: t = {t:5.2f} / {total:g} s", flush=True)
 
     print(f"swqa-run: {args.scenario} in {'real time' if args.realtime else 'lock-step'} "
           f"-> {bag_dir}", flush=True)
     result = run_scenario(args.scenario, bag_dir, overrides, args.realtime, args.timeout,
                           progress)
-    print()
+    if tty:
+        print()
     print("\n".join(summary_lines(Path(args.scenario).stem, result)))
     if args.json:
         Path(args.json).write_text(json.dumps({

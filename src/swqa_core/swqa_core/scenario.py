@@ -18,7 +18,7 @@ from .params import load_aircraft
 from .reference import PathConfig, ReferencePath
 from .validation import reject_unknown, require_positive
 
-__all__ = ["Scenario", "SimulationConfig", "load_scenario"]
+__all__ = ["Scenario", "SimulationConfig", "load_scenario", "parse_overrides"]
 
 _SECTIONS = ("name", "description", "aircraft", "aircraft_overrides", "path", "design",
              "filter", "disturbance", "limits", "simulation", "no_fall")
@@ -104,6 +104,19 @@ def _section(data, key, source):
     if not isinstance(value, dict):
         raise ParameterError(f"section {key} (in {source}) must be a mapping")
     return value
+
+
+def parse_overrides(items):
+    """``["design.abar=paper", "filter.enabled=false"]`` -> {section: {key: value}}; each
+    value is read as YAML (numbers, lists, booleans)."""
+    out = {}
+    for item in items or ():
+        key, sep, value = item.partition("=")
+        section, dot, name = key.partition(".")
+        if not sep or not dot:
+            raise ParameterError(f"--set {item!r}: expected section.key=value")
+        out.setdefault(section, {})[name] = yaml.safe_load(value)
+    return out
 
 
 def load_scenario(name_or_path, overrides=None):

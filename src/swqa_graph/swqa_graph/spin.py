@@ -11,10 +11,12 @@ import sys
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
+from rclpy.signals import SignalHandlerOptions
 
 from swqa_core.errors import SwqaError
 
-__all__ = ["run_node", "StopRequested", "use_project_dds_profile"]
+__all__ = ["run_node", "spin_until_finished", "main_wrapper", "StopRequested",
+           "use_project_dds_profile"]
 
 
 def use_project_dds_profile():
@@ -39,23 +41,32 @@ class StopRequested(Exception):
         self.code = code
 
 
-def run_node(factory, args=None, name="node"):
-    """Create the node with ``factory()``, spin until shutdown; return the exit code.
+def spin_until_finished(node, executor):
+    """The default body: spin until shutdown or ``node.finished``; ``node.exit_code``."""
+    while rclpy.ok() and not getattr(node, "finished", False):
+        executor.spin_once(timeout_sec=0.05)
+    return getattr(node, "exit_code", 0)
+
+
+def run_node(factory, args=None, name="node", body=spin_until_finished,
+             executor_class=EventsExecutor, ros_signal_handlers=True):
+    """Create the node with ``factory()``, run ``body(node, executor)``; return the exit code.
 
     A SwqaError (invalid parameter, failed design) raised while creating the node is
-    printed with the parameter's name and gives exit code 2.
+    printed with the parameter's name and gives exit code 2. With
+    ``ros_signal_handlers=False`` rclpy leaves SIGINT/SIGTERM to ``body``. The node's
+    ``close()``, if any, runs before it is destroyed.
     """
     use_project_dds_profile()
-    rclpy.init(args=args)
+    rclpy.init(args=args, signal_handler_options=(
+        SignalHandlerOptions.ALL if ros_signal_handlers else SignalHandlerOptions.NO))
     node = None
     code = 0
     try:
         node = factory()
-        executor = EventsExecutor()
+        executor = executor_class()
         executor.add_node(node)
-        while rclpy.ok() and not getattr(node, "finished", False):
-            executor.spin_once(timeout_sec=0.05)
-        code = getattr(node, "exit_code", 0)
+        code = body(node, executor) or 0
     except SwqaError as exc:
         print(f"[{name}] error: {exc}", file=sys.stderr, flush=True)
         code = 2

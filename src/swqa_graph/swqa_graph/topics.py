@@ -1,8 +1,9 @@
 """Topic names of the SWQA graph and the QoS of each, in one place.
 
 Data topics are RELIABLE (lock-step must never lose a message) and TRANSIENT_LOCAL with a
-history of 1000 (a whole 5 s run at 200 Hz, so a reader that falls behind loses nothing): a subscriber whose match completes a little after the first messages
-(discovery is asynchronous) still receives them, so the start of a run is never missed.
+history of 1000: a subscriber whose match completes a little after the first messages
+(discovery is asynchronous) still receives them, so the start of a run is never missed,
+and a reader may fall 1000 samples (5 s at 200 Hz) behind before it loses any.
 /clock is published RELIABLE, TRANSIENT_LOCAL, depth 1 by the plant; the rclpy time
 source subscribes to it BEST_EFFORT, which is compatible.
 """
