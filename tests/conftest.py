@@ -48,6 +48,18 @@ def _base(name):
     return name.removeprefix("sem.").removesuffix("_mutex").removesuffix("_el")
 
 
+@pytest.fixture(scope="session", autouse=True)
+def no_stale_shared_memory_at_the_end():
+    """Also the tools' own processes (swqa-run, swqa-replay-check) must leave no stale
+    Fast DDS segment: checked once for the whole session."""
+    before = _shm_files()
+    yield
+    time.sleep(0.2)
+    mapped = _mapped_shm()
+    left = {f for f in _shm_files() - before if _base(f) not in mapped}
+    assert not left, f"stale Fast DDS shared memory after the session: {sorted(left)[:5]}"
+
+
 @pytest.fixture
 def domain():
     from swqa_graph.processes import domain_lease

@@ -90,3 +90,12 @@ def test_printed_filter_gains_are_an_option(paper_path):
     d = design_controller(paper_path, filter_config=FilterConfig(enabled=True, gains="printed"))
     assert d.bj_filter.gains.k12 == 18.06
     assert np.all(d.bj_filter.eigenvalues.real < 0)
+
+
+def test_filter_check_catches_wrong_coefficients(model, printed):
+    from swqa_core.beard_jones import BeardJonesGains, designed_poles
+    from swqa_core.errors import DesignError
+    b = input_matrix(model.params)
+    wrong = BeardJonesGains(k11=8.5, k12=18.0625, k21=77.14, k22=1851.97, k23=14051.87, k24=30000.0)
+    with pytest.raises(DesignError, match="misses the designed poles"):
+        design_beard_jones(ABAR_V2, b, printed.gain, wrong, poles=designed_poles(4.25, 5.51, 6.0))

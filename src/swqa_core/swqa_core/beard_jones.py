@@ -18,7 +18,7 @@ from .errors import DesignError
 from .linear_model import output_matrix
 
 __all__ = ["BeardJonesGains", "BeardJonesFilter", "coefficients_from_poles",
-           "design_beard_jones", "GAIN_SOURCES"]
+           "design_beard_jones", "designed_poles", "GAIN_SOURCES"]
 
 GAIN_SOURCES = ("derived", "printed")
 
@@ -85,8 +85,12 @@ def _appendix_c(a_f):
     return t, k_bar
 
 
-def design_beard_jones(abar, b, gain, gains):
-    """Design (IV.7)-(IV.9) for A_F = A-bar - B F and the coefficients ``gains``."""
+def design_beard_jones(abar, b, gain, gains, poles=None, tolerance=1e-6):
+    """Design (IV.7)-(IV.9) for A_F = A-bar - B F and the coefficients ``gains``.
+
+    With ``poles`` (the designed eigenvalues, e.g. from ``designed_poles``), eig(A_kappa)
+    must match them to ``tolerance`` relative to the largest pole, else DesignError.
+    """
     c = output_matrix()
     a_f = np.asarray(abar) - np.asarray(b) @ np.asarray(gain)
     t, k_bar = _appendix_c(a_f)
@@ -102,4 +106,15 @@ def design_beard_jones(abar, b, gain, gains):
     a_y = a_kappa + b @ h_left @ c
     b_y = -(k_o + b @ h_left)
     eig = eig[np.lexsort((eig.imag, eig.real))]
+    if poles is not None:
+        target = np.sort(np.asarray(poles, dtype=float))
+        error = np.max(np.abs(eig - target)) / np.max(np.abs(target))
+        if error > tolerance:
+            raise DesignError(f"eig(A_kappa) = {np.round(eig, 4)} misses the designed poles "
+                              f"{target} (relative error {error:.2e})")
     return BeardJonesFilter(g, k_o, a_kappa, h_left, a_y, b_y, eig)
+
+
+def designed_poles(rho_x, rho_z, r):
+    """The six eigenvalues (IV.8) places: -rho_x, -rho_z, -r rho_z, each twice."""
+    return [-r * rho_z] * 2 + [-rho_z] * 2 + [-rho_x] * 2

@@ -12,7 +12,8 @@ from typing import Optional
 
 import numpy as np
 
-from .beard_jones import GAIN_SOURCES, BeardJonesGains, coefficients_from_poles, design_beard_jones
+from .beard_jones import (GAIN_SOURCES, BeardJonesGains, coefficients_from_poles,
+                          design_beard_jones, designed_poles)
 from .control_law import FRAME_SWITCH_POLICIES, ControlLaw
 from .errors import ParameterError
 from .linear_model import DESIGN_MODELS, input_matrix, model_matrices
@@ -145,6 +146,9 @@ def design_controller(path, config=DesignConfig(), filter_config=FilterConfig(),
     margins = stability_margins(check, models)
     if enforce:
         check_stability(margins[1:], first_k=1)
-    bj = design_beard_jones(design.abar, b, design.gain, filter_config.coefficients())
+    fc = filter_config
+    bj = design_beard_jones(design.abar, b, design.gain, fc.coefficients(),
+                            poles=designed_poles(fc.rho_x, fc.rho_z, fc.r),
+                            tolerance=1e-6 if fc.gains == "derived" else 1e-2)
     return ControllerDesign(design, check, config.resolved_check_model, margins, bj,
                             config, filter_config)
