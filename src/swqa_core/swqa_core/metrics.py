@@ -97,6 +97,9 @@ def flight_metrics(record, model, t_N, criterion=NoFallCriterion()):
     return {
         "iae_y": _trapezoid(np.linalg.norm(y, axis=1), t) / t_N,
         "iae_dy": _trapezoid(np.linalg.norm(dy, axis=1), t) / t_N,
+        # |e| read as the sum of absolute values: a reading of (V.7), docs/reproduction.md
+        "iae_y_l1": _trapezoid(np.abs(y).sum(axis=1), t) / t_N,
+        "iae_dy_l1": _trapezoid(np.abs(dy).sum(axis=1), t) / t_N,
         "no_fall": bool(alt_margin >= 0 and rate_margin >= 0 and start_margin >= 0),
         "no_fall_altitude_margin": alt_margin,
         "no_fall_climb_rate_margin": rate_margin,

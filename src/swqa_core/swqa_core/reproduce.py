@@ -98,7 +98,7 @@ def compute():
     bj = design_beard_jones(ABAR_V2, b, printed.gain, gains)
     out["filter_eigenvalues"] = [[float(e.real), float(e.imag)] for e in bj.eigenvalues]
     out["table2"] = {}
-    keys = ("iae_y", "iae_dy", "max_thrust_over_weight", "min_thrust", "alpha_min_deg",
+    keys = ("iae_y", "iae_dy", "iae_y_l1", "iae_dy_l1", "max_thrust_over_weight", "min_thrust", "alpha_min_deg",
             "alpha_max_deg", "alpha_min_after_0_5s_deg", "alpha_max_after_0_5s_deg",
             "final_speed", "final_gamma_deg", "no_fall", "altitude_change")
     for name in ("S1", "S2", "S3"):
@@ -165,11 +165,15 @@ def blocks(res):
     for name in ("S1", "S2", "S3"):
         m = res["table2"][name]
         p = TABLE_II.get(name, {})
-        rows.append([name, f"{m['iae_y']:.5f}", f"{p['iae_y']:.5f}" if p else "-",
-                     f"{_rel(m['iae_y'], p['iae_y']):+.1%}" if p else "",
-                     f"{m['iae_dy']:.5f}", f"{p['iae_dy']:.4f}" if p else "-",
-                     f"{_rel(m['iae_dy'], p['iae_dy']):+.1%}" if p else ""])
-    out["table2"] = _table(["scenario", "IAE y", "paper", "err", "IAE dy/dt", "paper", "err"], rows)
+        row = [name]
+        for key in ("iae_y", "iae_dy"):
+            row += [f"{p[key]:.5g}" if p else "-"]
+            for variant in (key, key + "_l1"):
+                row += [f"{m[variant]:.5f}", f"{_rel(m[variant], p[key]):+.1%}" if p else ""]
+        rows.append(row)
+    out["table2"] = _table(["scenario", "paper IAE y", "ours (2-norm)", "err", "ours (1-norm)",
+                            "err", "paper IAE dy/dt", "ours (2-norm)", "err", "ours (1-norm)",
+                            "err"], rows)
     rows = [[v["label"], f"{v['iae_y']:.5f}", f"{v['iae_dy']:.5f}", "yes" if v["no_fall"] else "NO",
              f"{v['max_thrust_over_weight']:.3f}", f"{v['min_thrust']:.2f}",
              f"{v['alpha_min_after_0_5s_deg']:.2f} / {v['alpha_max_after_0_5s_deg']:.2f}",

@@ -7,6 +7,8 @@ __all__ = ["format_metrics"]
 _ROWS = (
     ("iae_y", "IAE of y = [x^, z^] (V.7)", "m", "{:.5f}"),
     ("iae_dy", "IAE of dy/dt (V.7)", "m/s", "{:.5f}"),
+    ("iae_y_l1", "  same, |e| = |x^| + |z^|", "m", "{:.5f}"),
+    ("iae_dy_l1", "  same, |e| = |dx^| + |dz^|", "m/s", "{:.5f}"),
     ("no_fall", "no fall (docs/no-fall.md)", "", "{}"),
     ("no_fall_altitude_margin", "  altitude margin vs reference", "m", "{:+.4f}"),
     ("no_fall_climb_rate_margin", "  sink-rate margin", "m/s", "{:+.4f}"),
@@ -32,8 +34,8 @@ def format_metrics(metrics, scenario_name=None):
         if key not in metrics:
             continue
         ours = fmt.format(metrics[key])
-        if key in paper:
-            ref = paper[key]
+        ref = paper.get(key, paper.get(key.removesuffix("_l1")))
+        if ref is not None:
             diff = f"{(metrics[key] - ref) / ref:+.1%}"
             lines.append(f"{label:34s} {ours:>12s} {ref:>10.5f} {diff:>8s}  {unit}")
         else:
