@@ -2,6 +2,7 @@
 starts the real node processes on a ROS_DOMAIN_ID of the test's own."""
 
 import os
+import re
 import time
 from pathlib import Path
 
@@ -27,7 +28,11 @@ def model(s1):
 
 
 def _shm_files():
-    return {p.name for p in Path("/dev/shm").glob("*fastrtps*")}
+    """Fast DDS participant segments (fastrtps_<16 hex>, with their _el lock files). The
+    port segments (fastrtps_port<N>, sem.fastrtps_port<N>_mutex) are left out: Fast DDS
+    keeps and reuses them after clean exits too, so they are no sign of a lost process."""
+    return {p.name for p in Path("/dev/shm").glob("fastrtps_*")
+            if re.fullmatch(r"fastrtps_[0-9a-f]{16}(_el)?", p.name)}
 
 
 def _mapped_shm():
@@ -103,7 +108,8 @@ def graph(domain, tmp_path, monkeypatch):
     mapped = _mapped_shm()
     left = {f for f in _shm_files() - before if _base(f) not in mapped}
     if not harness.killed:
-        assert not left, f"stale Fast DDS shared memory left behind: {sorted(left)[:5]}"
+        assert not left, (f"stale Fast DDS shared memory left behind: {sorted(left)[:5]}; "
+                          f"exit codes {[n.poll() for n in harness.nodes]}")
 
 
 @pytest.fixture

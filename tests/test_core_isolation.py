@@ -1,5 +1,6 @@
 """swqa_core is ROS-free: it imports with rclpy unimportable, and installs with plain pip."""
 
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -34,9 +35,11 @@ def test_no_ros_import_in_source():
 
 
 def test_plain_pip_install(tmp_path):
+    source = tmp_path / "src"      # a copy: pip builds in the tree it is given
+    shutil.copytree(CORE, source, ignore=shutil.ignore_patterns("build", "*.egg-info"))
     target = tmp_path / "site"
     subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps",
-                    "--no-build-isolation", "--target", str(target), str(CORE)],
+                    "--no-build-isolation", "--target", str(target), str(source)],
                    check=True, capture_output=True, cwd=tmp_path)
     code = BLOCK.replace("import pkgutil", f"sys.path.insert(0, {str(target)!r})\nimport pkgutil")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

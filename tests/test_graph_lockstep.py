@@ -39,13 +39,16 @@ def test_lockstep_equals_offline(graph, probe, scenario):
     assert [m.sequence for m in states] == list(range(n + 1)), "states"
     assert sorted(m.sequence for m in commands) == list(range(n + 1)), "commands"  # once each
     s, c = as_arrays(states, commands)
+    info = summary(plant)
+    assert info["late"] == 0 and info["rejected"] == 0, info     # no failsafe step
     assert np.max(np.abs(s - offline.record.state)) <= 1e-9
     expected = np.array([[o.thrust, o.moment, o.rejection[0]] for o in offline.outputs])
     assert np.max(np.abs(c - expected)) <= 1e-9
+    assert sorted(m.sequence for m in statuses) == list(range(n + 1)), "statuses"
+    statuses = sorted(statuses, key=lambda m: m.sequence)
     x = np.array([m.incremental_state for m in statuses])
     assert np.max(np.abs(x - np.array([o.x for o in offline.outputs]))) <= 1e-9
-    info = summary(plant)
-    assert info["periods"] == n and info["rejected"] == 0 and info["late"] == 0
+    assert info["periods"] == n
 
 
 def test_two_runs_are_identical(graph, probe):

@@ -92,7 +92,6 @@ class ControlLaw:
         """Filter state x^ = 0, no interval seen yet."""
         self.filter_state = np.zeros(6)
         self.frame_angle = None
-        self.steps = 0
 
     def step(self, t, state, ref):
         """Command for plant ``state`` at time ``t`` [s] against ReferenceSample ``ref``."""
@@ -109,7 +108,6 @@ class ControlLaw:
         else:
             rejection = np.zeros(2)
         u = feedback + rejection
-        self.steps += 1
         return ControlOutput(thrust=ref.thrust + float(u[0]), moment=ref.moment + float(u[1]),
                              trim=(ref.thrust, ref.moment), feedback=feedback,
                              rejection=rejection, x=x, filter_state=xhat,

@@ -19,9 +19,7 @@ acceleration added to the right side of (II.1). Pure-float code: it is the hot p
 import math
 from dataclasses import dataclass
 
-__all__ = ["LongitudinalModel", "AeroSample", "rk4_hold", "wrap_angle", "STATE_FIELDS"]
-
-STATE_FIELDS = ("X", "Z", "X_dot", "Z_dot", "theta", "theta_dot")
+__all__ = ["LongitudinalModel", "AeroSample", "rk4_hold", "wrap_angle"]
 
 _TWO_PI = 2.0 * math.pi
 

@@ -13,7 +13,7 @@ U-bar = m (g - d2Z-bar/dt2) the upward force the reference needs, is reported as
 """
 
 import math
-from dataclasses import dataclass, asdict
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -118,6 +118,3 @@ def flight_metrics(record, model, t_N, criterion=NoFallCriterion()):
         "duration": float(t[-1] - t[0]),
     }
 
-
-def criterion_dict(criterion):
-    return asdict(criterion)

@@ -10,7 +10,6 @@ import fcntl
 import os
 import signal
 import subprocess
-import time
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -125,13 +124,3 @@ def clean_shared_memory():
     fastdds = Path(os.environ.get("VIRTUAL_ENV", "")) / "bin" / "fastdds"
     if fastdds.exists():
         subprocess.run([str(fastdds), "shm", "clean"], capture_output=True, timeout=30)
-
-
-def wait_until(predicate, timeout, interval=0.02):
-    """Poll ``predicate`` until true or ``timeout`` [s]; return its last value."""
-    end = time.monotonic() + timeout
-    value = predicate()
-    while not value and time.monotonic() < end:
-        time.sleep(interval)
-        value = predicate()
-    return value

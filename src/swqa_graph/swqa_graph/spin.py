@@ -15,8 +15,7 @@ from rclpy.signals import SignalHandlerOptions
 
 from swqa_core.errors import SwqaError
 
-__all__ = ["run_node", "spin_until_finished", "main_wrapper", "StopRequested",
-           "use_project_dds_profile"]
+__all__ = ["run_node", "spin_until_finished", "main_wrapper", "use_project_dds_profile"]
 
 
 def use_project_dds_profile():
@@ -31,14 +30,6 @@ def use_project_dds_profile():
         return
     if path.is_file():
         os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(path)
-
-
-class StopRequested(Exception):
-    """Raised by a node to end its spin loop normally (exit code in ``code``)."""
-
-    def __init__(self, code=0, reason=""):
-        super().__init__(reason)
-        self.code = code
 
 
 def spin_until_finished(node, executor):
@@ -70,8 +61,6 @@ def run_node(factory, args=None, name="node", body=spin_until_finished,
     except SwqaError as exc:
         print(f"[{name}] error: {exc}", file=sys.stderr, flush=True)
         code = 2
-    except StopRequested as exc:
-        code = exc.code
     except (KeyboardInterrupt, ExternalShutdownException):
         code = 0
     finally:

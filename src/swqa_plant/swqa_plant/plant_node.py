@@ -65,7 +65,6 @@ class PlantNode(Node):
         self.pending = None             # command answering the current state
         self.recorder_ready = False
         self.complete_since = None
-        self.state_wall = time.monotonic()
         self.tick_walls = []
         self.progress_every = max(1, int(round(0.25 * sim.control_rate)))  # every 0.25 s
         self.start_wall = time.monotonic()
@@ -258,7 +257,6 @@ class PlantNode(Node):
         self.state_pub.publish(plant_state_to_msg(
             self.tick, t, state, self.model.air_data(state), self.applied, dist, self.health))
         self.clock_pub.publish(Clock(clock=stamp(t)))
-        self.state_wall = time.monotonic()
         if self.tick % self.progress_every == 0:
             print(f"SWQA_PROGRESS {t:.3f} {self.sim.duration:.3f}", flush=True)
 
