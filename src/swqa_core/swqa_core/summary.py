@@ -33,10 +33,11 @@ def format_metrics(metrics, scenario_name=None):
     for key, label, unit, fmt in _ROWS:
         if key not in metrics:
             continue
-        ours = fmt.format(metrics[key])
+        value = metrics[key]
+        ours = ("yes" if value else "NO") if isinstance(value, bool) else fmt.format(value)
         ref = paper.get(key, paper.get(key.removesuffix("_l1")))
         if ref is not None:
-            diff = f"{(metrics[key] - ref) / ref:+.1%}"
+            diff = f"{(value - ref) / ref:+.1%}"
             lines.append(f"{label:34s} {ours:>12s} {ref:>10.5f} {diff:>8s}  {unit}")
         else:
             lines.append(f"{label:34s} {ours:>12s} {'':>10s} {'':>8s}  {unit}")
