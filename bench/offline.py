@@ -6,6 +6,7 @@ timed; the reference samples, the plant and the controller are.
 """
 
 import argparse
+import resource
 import statistics
 import time
 
@@ -39,6 +40,8 @@ def main():
           f" max {max(times) * 1e3:.2f})")
     print(f"runs per second:        {1.0 / median:8.2f}")
     print(f"faster than real time:  {flight / median:8.1f} x   (target >= 100 x, <= 50 ms)")
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    print(f"peak memory (process):  {peak:8.1f} MiB")
 
 
 if __name__ == "__main__":

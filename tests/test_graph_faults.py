@@ -72,3 +72,28 @@ def test_params_file_configures_a_node(graph):
     while "Beard-Jones" not in node.output() and time.monotonic() < end:
         time.sleep(0.1)
     assert "scenario S2: A-bar printed" in node.output() and "Beard-Jones on" in node.output()
+
+
+def test_controller_rejects_bad_plant_states(graph, probe):
+    from swqa_msgs.msg import ReferenceState
+    from swqa_core.scenario import load_scenario
+    from swqa_graph.conversions import reference_to_msg
+    commands = subscribe(probe, ControlCommand, topics.COMMAND)
+    state_pub = probe.create_publisher(PlantState, topics.PLANT_STATE, topics.DATA_QOS)
+    ref_pub = probe.create_publisher(ReferenceState, topics.REFERENCE, topics.DATA_QOS)
+    node = graph.start("controller", "swqa_controller", "controller_node", "-p", "scenario:=S1")
+    assert probe.spin_until(lambda: state_pub.get_subscription_count() > 0
+                            and ref_pub.get_subscription_count() > 0, 30)
+    ref0 = load_scenario("S1").reference_path().sample(0.0)
+    ref_pub.publish(reference_to_msg(ref0, 0))
+    state_pub.publish(PlantState(sequence=0, t=0.0, x=math.nan, z=ref0.Z, pitch=ref0.theta))
+    state_pub.publish(PlantState(sequence=0, t=0.0123, x=ref0.X, z=ref0.Z, pitch=ref0.theta))
+    probe.spin_until(lambda: False, 1.0)
+    assert commands == []                                  # neither was answered
+    state_pub.publish(PlantState(sequence=0, t=0.0, x=ref0.X, z=ref0.Z, x_dot=ref0.X_dot,
+                                 z_dot=ref0.Z_dot, pitch=ref0.theta, pitch_rate=ref0.theta_rate))
+    assert probe.spin_until(lambda: len(commands) == 1, 10)
+    assert math.isfinite(commands[0].thrust)
+    out = node.output()
+    assert "plant state 0 is not finite" in out and "off the 200 Hz grid" in out
+    assert "2 so far" in out
