@@ -132,10 +132,14 @@ class ReferencePath:
         self._grid_z = grid_z
 
     # -- path shape (V.1) -----------------------------------------------------------
-    def shape(self, t):
-        """(V, dV/dt, Gamma, dGamma/dt, d2Gamma/dt2) of (V.1) at t [s]; held after t_N."""
+    def shape(self, t, hold=True):
+        """(V, dV/dt, Gamma, dGamma/dt, d2Gamma/dt2) of (V.1) at t [s].
+
+        Held at (V_N, 0, 0, 0, 0) after t_N; ``hold=False`` continues the formulas (for
+        the central differences of pitch_rate ``exact`` at the end of the path).
+        """
         c = self.config
-        if t >= c.t_N:
+        if hold and t >= c.t_N:
             return c.VN, 0.0, 0.0, 0.0, 0.0
         w = math.pi / c.t_N
         cos_wt = math.cos(w * t)
@@ -176,20 +180,9 @@ class ReferencePath:
 
     # -- trim -----------------------------------------------------------------------
     def _alpha_bar(self, t):
-        speed, speed_rate, gamma, gamma_rate, _ = self._unheld_shape(t)
+        speed, speed_rate, gamma, gamma_rate, _ = self.shape(t, hold=False)
         return solve_trim(self.model, speed, speed_rate, gamma, gamma_rate,
                           self.config.trim)[0]
-
-    def _unheld_shape(self, t):
-        # (V.1) continued past [0, t_N] without hold, for derivatives at the ends.
-        c = self.config
-        if t < c.t_N:
-            return self.shape(t)
-        w = math.pi / c.t_N
-        speed = c.V0 + (c.VN - c.V0) * (1.0 - math.cos(w * t)) / 2.0
-        return (speed, math.pi * (c.VN - c.V0) * math.sin(w * t) / (2.0 * c.t_N),
-                math.pi / 2.0 - (math.pi / 4.0) * (1.0 - math.cos(w * t)),
-                -math.pi ** 2 * math.sin(w * t) / (4.0 * c.t_N), 0.0)
 
     def _theta_bar(self, t):
         return self.shape(t)[2] + self._trim_at(t)[0]
