@@ -1,7 +1,10 @@
 """Two-process lock-step ping-pong with the events executor (the graph's executor):
 the middleware's round trip, the floor of one lock-step control period.
 
-    python bench/pingpong.py [--rounds 2000]   (prints one JSON line)
+    python bench/pingpong.py [--rounds 2000] [--raw]   (prints one JSON line)
+
+``--raw`` sends serialized bytes and takes them raw, as the graph's nodes do (no
+rclpy message conversion on either side).
 """
 
 import argparse
@@ -14,8 +17,9 @@ import time
 from swqa_graph.processes import domain_lease, ros_env
 
 
-def echo(seconds):
+def echo(seconds, raw):
     import rclpy
+    from rclpy.executors import ExternalShutdownException
     from rclpy.experimental import EventsExecutor
     from rclpy.node import Node
     from std_msgs.msg import Float64MultiArray
@@ -23,16 +27,19 @@ def echo(seconds):
     rclpy.init()
     node = Node("echo")
     pub = node.create_publisher(Float64MultiArray, "/pong", DATA_QOS)
-    node.create_subscription(Float64MultiArray, "/ping", pub.publish, DATA_QOS)
+    node.create_subscription(Float64MultiArray, "/ping", pub.publish, DATA_QOS, raw=raw)
     executor = EventsExecutor()
     executor.add_node(node)
     end = time.monotonic() + seconds
-    while time.monotonic() < end and rclpy.ok():
-        executor.spin_once(timeout_sec=0.05)
+    try:
+        while time.monotonic() < end and rclpy.ok():
+            executor.spin_once(timeout_sec=0.05)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass                    # the ping side ends the echo with SIGTERM
     rclpy.try_shutdown()
 
 
-def ping(rounds):
+def ping(rounds, raw):
     import rclpy
     from rclpy.experimental import EventsExecutor
     from rclpy.node import Node
@@ -44,6 +51,9 @@ def ping(rounds):
     times = []
     state = {"sent": 0.0}
     msg = Float64MultiArray(data=[0.0] * 25)
+    if raw:
+        from rclpy.serialization import serialize_message
+        msg = serialize_message(msg)
 
     def on_pong(_):
         times.append(time.perf_counter() - state["sent"])
@@ -51,7 +61,7 @@ def ping(rounds):
             state["sent"] = time.perf_counter()
             pub.publish(msg)
 
-    node.create_subscription(Float64MultiArray, "/pong", on_pong, DATA_QOS)
+    node.create_subscription(Float64MultiArray, "/pong", on_pong, DATA_QOS, raw=raw)
     executor = EventsExecutor()
     executor.add_node(node)
     while pub.get_subscription_count() < 1:
@@ -64,23 +74,25 @@ def ping(rounds):
     rclpy.try_shutdown()
     times.sort()
     return {"median_ms": statistics.median(times) * 1e3,
-            "p99_ms": times[int(0.99 * len(times))] * 1e3, "rounds": rounds}
+            "p99_ms": times[int(0.99 * len(times))] * 1e3, "rounds": rounds, "raw": raw}
 
 
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--rounds", type=int, default=2000)
+    parser.add_argument("--raw", action="store_true", help="serialized bytes, raw takes")
     parser.add_argument("--echo", type=float, help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.echo:
-        echo(args.echo)
+        echo(args.echo, args.raw)
         return
     with domain_lease() as domain:
         import os
         os.environ.update(ros_env(domain))
-        peer = subprocess.Popen([sys.executable, __file__, "--echo", "60"], env=os.environ.copy())
+        peer = subprocess.Popen([sys.executable, __file__, "--echo", "60"]
+                                + (["--raw"] if args.raw else []), env=os.environ.copy())
         try:
-            print(json.dumps(ping(args.rounds)))
+            print(json.dumps(ping(args.rounds, args.raw)))
         finally:
             peer.terminate()
             peer.wait(10)

@@ -51,13 +51,15 @@ def test_plant_rejects_bad_commands_and_fails_safe(graph, probe):
     send(0, 15.7, math.inf)
     send(0, -math.inf)
     send(7, 15.7)                      # answers no current state
+    pub.publish(b"\x00\x01\x00\x00\x05")  # serialized bytes too short to be a command
+    probe.spin_until(lambda: False, 0.1)
     assert len(states) == 1            # nothing applied
     send(0, 15.7)                      # valid: the plant advances
     assert probe.spin_until(lambda: len(states) == 2, 5)
     send(0, 15.7)                      # already answered
     assert probe.spin_until(lambda: len(states) >= 3, 5)   # then the timeout (0.5 s)
     first_stale = next(m for m in states if m.command_stale)
-    assert first_stale.commands_rejected == 5
+    assert first_stale.commands_rejected == 6
     assert first_stale.commands_late >= 1
     assert first_stale.thrust == pytest.approx(1.6 * 9.81)    # hover failsafe
     assert all(math.isfinite(v) for m in states for v in (m.x, m.z, m.pitch, m.airspeed))

@@ -15,8 +15,9 @@ from rclpy.node import Node
 from swqa_msgs.msg import ControlCommand, ControllerStatus, PlantState, ReferenceState
 
 from swqa_graph import topics
-from swqa_graph.conversions import (command_to_msg, msg_to_reference, msg_to_state,
-                                    status_to_msg)
+from swqa_graph.conversions import (MalformedMessage, command_cdr, decode_plant_state,
+                                    decode_reference, msg_to_reference, msg_to_state,
+                                    status_cdr)
 from swqa_graph.parameters import declare, declare_scenario, freeze_parameters
 from swqa_graph.spin import main_wrapper
 
@@ -39,9 +40,11 @@ class ControllerNode(Node):
         self.rejected = 0
         self.command_pub = self.create_publisher(ControlCommand, topics.COMMAND, topics.DATA_QOS)
         self.status_pub = self.create_publisher(ControllerStatus, topics.STATUS, topics.DATA_QOS)
-        self.create_subscription(PlantState, topics.PLANT_STATE, self.on_state, topics.DATA_QOS)
+        # Raw subscriptions: the messages are decoded by swqa_graph.cdr (see conversions).
+        self.create_subscription(PlantState, topics.PLANT_STATE, self.on_state,
+                                 topics.DATA_QOS, raw=True)
         self.create_subscription(ReferenceState, topics.REFERENCE, self.on_reference,
-                                 topics.DATA_QOS)
+                                 topics.DATA_QOS, raw=True)
         m = self.design.margins
         self.get_logger().info(
             f"scenario {sc.name}: A-bar {sc.design.abar}, check model {self.design.check_model},"
@@ -53,7 +56,12 @@ class ControllerNode(Node):
         self.rejected += 1
         self.get_logger().warning(f"rejected: {reason}; {self.rejected} so far")
 
-    def on_state(self, msg):
+    def on_state(self, data):
+        try:
+            msg = decode_plant_state(data)
+        except MalformedMessage as exc:
+            self._reject(f"malformed plant state ({exc})")
+            return
         values = msg_to_state(msg) + (msg.t,)
         if not all(math.isfinite(v) for v in values):
             self._reject(f"plant state {msg.sequence} is not finite")
@@ -68,7 +76,12 @@ class ControllerNode(Node):
         self.states[msg.sequence] = msg
         self._try_step()
 
-    def on_reference(self, msg):
+    def on_reference(self, data):
+        try:
+            msg = decode_reference(data)
+        except MalformedMessage as exc:
+            self._reject(f"malformed reference ({exc})")
+            return
         if msg.sequence >= self.next_tick:
             self.references[msg.sequence] = msg
         self._try_step()
@@ -85,8 +98,8 @@ class ControllerNode(Node):
         started = time.perf_counter()
         out = self.law.step(state_msg.t, msg_to_state(state_msg), ref)
         elapsed = time.perf_counter() - started
-        self.command_pub.publish(command_to_msg(out, n, state_msg.t))
-        self.status_pub.publish(status_to_msg(
+        self.command_pub.publish(command_cdr(out, n, state_msg.t))
+        self.status_pub.publish(status_cdr(
             out, n, state_msg.t, self.design.margins[min(out.interval + 1,
                                                          len(self.design.margins) - 1)],
             elapsed))

@@ -159,7 +159,9 @@ def blocks(res):
     rows = [[k, f"{BJ_GAINS[k]:g}", f"{g[k]:.6g}", f"{_rel(g[k], BJ_GAINS[k]):+.3%}"] for k in BJ_GAINS]
     out["bj"] = _table(["coefficient", "printed", "from the poles", "err"], rows)
     out["bj"].append("")
-    out["bj"].append("eig(A_kappa) = {" + ", ".join(f"{e[0]:.6f}" for e in res["filter_eigenvalues"])
+    # Four decimals: the double poles split by ~1e-6 in the last bits of the
+    # eigensolver, which differ between machines (the check to 1e-6 is in beard_jones).
+    out["bj"].append("eig(A_kappa) = {" + ", ".join(f"{e[0]:.4f}" for e in res["filter_eigenvalues"])
                      + "} (designed: -33.06 x2, -5.51 x2, -4.25 x2)")
     rows = []
     for name in ("S1", "S2", "S3"):

@@ -1,5 +1,12 @@
 """Conversions between swqa_core objects and swqa_msgs messages (float64 both ways,
-so a round trip is exact)."""
+so a round trip is exact).
+
+The nodes publish and take CDR bytes through the CdrCodec of each type (``*_cdr`` and
+``decode_*``): rclpy's per-field message conversion was the largest cost of a lock-step
+step. A decoded message is a Record with the message's top-level field names, so
+``msg_to_state`` and ``msg_to_reference`` read a Record and an rclpy message alike. The
+``*_to_msg`` functions build the rclpy messages of the same values, for tests and tools.
+"""
 
 import math
 
@@ -7,9 +14,21 @@ from builtin_interfaces.msg import Time
 from swqa_msgs.msg import ControlCommand, ControllerStatus, PlantState, ReferenceState
 
 from swqa_core.reference import ReferenceSample
+from swqa_graph.cdr import CdrCodec, MalformedMessage
 
 __all__ = ["stamp", "reference_to_msg", "msg_to_reference", "plant_state_to_msg",
-           "msg_to_state", "command_to_msg", "status_to_msg", "command_is_finite"]
+           "msg_to_state", "command_to_msg", "status_to_msg", "command_is_finite",
+           "reference_cdr", "plant_state_cdr", "command_cdr", "status_cdr",
+           "decode_reference", "decode_plant_state", "decode_command", "MalformedMessage"]
+
+REFERENCE_CODEC = CdrCodec(ReferenceState)
+PLANT_STATE_CODEC = CdrCodec(PlantState)
+COMMAND_CODEC = CdrCodec(ControlCommand)
+STATUS_CODEC = CdrCodec(ControllerStatus)
+
+decode_reference = REFERENCE_CODEC.decode
+decode_plant_state = PLANT_STATE_CODEC.decode
+decode_command = COMMAND_CODEC.decode
 
 # ReferenceSample attribute -> ReferenceState field.
 _REF_FIELDS = {
@@ -23,44 +42,63 @@ _REF_FIELDS = {
 }
 
 
+def _stamp_ns(t):
+    ns = int(round(t * 1e9))
+    return ns // 1_000_000_000, ns % 1_000_000_000
+
+
 def stamp(t):
     """builtin_interfaces/Time of t [s] (t >= 0), rounded to the nanosecond."""
-    ns = int(round(t * 1e9))
-    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+    sec, nanosec = _stamp_ns(t)
+    return Time(sec=sec, nanosec=nanosec)
+
+
+def _header(t, frame_id):
+    sec, nanosec = _stamp_ns(t)
+    return {"header_stamp_sec": sec, "header_stamp_nanosec": nanosec,
+            "header_frame_id": frame_id}
+
+
+def reference_record(ref, sequence):
+    """The ReferenceState Record of a swqa_core ReferenceSample at tick ``sequence``."""
+    fields = {fld: getattr(ref, attr) for attr, fld in _REF_FIELDS.items()}
+    return REFERENCE_CODEC.Record(**_header(ref.t, "earth"), sequence=sequence, **fields)
+
+
+def reference_cdr(ref, sequence):
+    return REFERENCE_CODEC.encode(reference_record(ref, sequence))
 
 
 def reference_to_msg(ref, sequence):
-    msg = ReferenceState()
-    msg.header.stamp = stamp(ref.t)
-    msg.header.frame_id = "earth"
-    msg.sequence = sequence
-    for attr, fld in _REF_FIELDS.items():
-        setattr(msg, fld, getattr(ref, attr))
-    return msg
+    return REFERENCE_CODEC.to_msg(reference_record(ref, sequence))
 
 
 def msg_to_reference(msg):
+    """The ReferenceSample of a ReferenceState (message or Record)."""
     return ReferenceSample(**{attr: getattr(msg, fld) for attr, fld in _REF_FIELDS.items()})
 
 
-def plant_state_to_msg(sequence, t, state, air, applied, disturbance, health):
-    """PlantState of tick ``sequence``; ``air`` an AeroSample, ``applied`` (F, Tq) held over
-    the period that ended at t, ``disturbance`` (dx, dz), ``health`` a dict of counters."""
-    msg = PlantState()
-    msg.header.stamp = stamp(t)
-    msg.header.frame_id = "earth"
-    msg.sequence = sequence
-    msg.t = t
-    (msg.x, msg.z, msg.x_dot, msg.z_dot, msg.pitch, msg.pitch_rate) = state
-    msg.airspeed, msg.flight_path_angle, msg.angle_of_attack = air.speed, air.flight_path, air.alpha
-    msg.lift, msg.drag, msg.aero_moment = air.lift, air.drag, air.moment
-    msg.thrust, msg.pitch_moment = applied
-    msg.disturbance_x, msg.disturbance_z = disturbance
-    msg.commands_rejected = health["rejected"]
-    msg.commands_late = health["late"]
-    msg.command_stale = health["stale"]
-    msg.actuator_limited = health["limited"]
-    return msg
+def plant_state_record(sequence, t, state, air, applied, disturbance, health):
+    """PlantState Record of tick ``sequence``; ``air`` an AeroSample, ``applied`` (F, Tq)
+    held over the period that ended at t, ``disturbance`` (dx, dz), ``health`` a dict of
+    counters."""
+    x, z, x_dot, z_dot, pitch, pitch_rate = (float(v) for v in state)
+    return PLANT_STATE_CODEC.Record(
+        **_header(t, "earth"), sequence=sequence, t=t, x=x, z=z, x_dot=x_dot, z_dot=z_dot,
+        pitch=pitch, pitch_rate=pitch_rate, airspeed=air.speed,
+        flight_path_angle=air.flight_path, angle_of_attack=air.alpha, lift=air.lift,
+        drag=air.drag, aero_moment=air.moment, thrust=applied[0], pitch_moment=applied[1],
+        disturbance_x=disturbance[0], disturbance_z=disturbance[1],
+        commands_rejected=health["rejected"], commands_late=health["late"],
+        command_stale=health["stale"], actuator_limited=health["limited"])
+
+
+def plant_state_cdr(*args):
+    return PLANT_STATE_CODEC.encode(plant_state_record(*args))
+
+
+def plant_state_to_msg(*args):
+    return PLANT_STATE_CODEC.to_msg(plant_state_record(*args))
 
 
 def msg_to_state(msg):
@@ -68,28 +106,38 @@ def msg_to_state(msg):
     return (msg.x, msg.z, msg.x_dot, msg.z_dot, msg.pitch, msg.pitch_rate)
 
 
+def command_record(out, sequence, t):
+    """ControlCommand Record of a swqa_core ControlOutput answering state ``sequence``."""
+    return COMMAND_CODEC.Record(
+        **_header(t, "body"), sequence=sequence, thrust=out.thrust,
+        pitch_moment=out.moment, trim_thrust=out.trim[0], trim_pitch_moment=out.trim[1],
+        feedback_thrust=float(out.feedback[0]), feedback_pitch_moment=float(out.feedback[1]),
+        rejection_thrust=float(out.rejection[0]),
+        rejection_pitch_moment=float(out.rejection[1]))
+
+
+def command_cdr(out, sequence, t):
+    return COMMAND_CODEC.encode(command_record(out, sequence, t))
+
+
 def command_to_msg(out, sequence, t):
-    msg = ControlCommand()
-    msg.header.stamp = stamp(t)
-    msg.header.frame_id = "body"
-    msg.sequence = sequence
-    msg.thrust, msg.pitch_moment = out.thrust, out.moment
-    msg.trim_thrust, msg.trim_pitch_moment = out.trim
-    msg.feedback_thrust, msg.feedback_pitch_moment = (float(v) for v in out.feedback)
-    msg.rejection_thrust, msg.rejection_pitch_moment = (float(v) for v in out.rejection)
-    return msg
+    return COMMAND_CODEC.to_msg(command_record(out, sequence, t))
 
 
-def status_to_msg(out, sequence, t, margin, compute_time):
-    msg = ControllerStatus()
-    msg.header.stamp = stamp(t)
-    msg.sequence = sequence
-    msg.incremental_state = [float(v) for v in out.x]
-    msg.filter_state = [float(v) for v in out.filter_state]
-    msg.interval = out.interval
-    msg.stability_margin = float(margin)
-    msg.compute_time = float(compute_time)
-    return msg
+def status_record(out, sequence, t, margin, compute_time):
+    return STATUS_CODEC.Record(
+        **_header(t, ""), sequence=sequence,
+        incremental_state=tuple(float(v) for v in out.x),
+        filter_state=tuple(float(v) for v in out.filter_state), interval=out.interval,
+        stability_margin=float(margin), compute_time=float(compute_time))
+
+
+def status_cdr(*args):
+    return STATUS_CODEC.encode(status_record(*args))
+
+
+def status_to_msg(*args):
+    return STATUS_CODEC.to_msg(status_record(*args))
 
 
 def command_is_finite(msg):

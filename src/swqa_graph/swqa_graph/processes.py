@@ -47,14 +47,15 @@ def ros_env(domain, base=None):
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     env["ROS_DOMAIN_ID"] = str(domain)
     env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
-    profile = _dds_profile()
+    profile = project_dds_profile()
     if profile:
         env.setdefault("FASTRTPS_DEFAULT_PROFILES_FILE", profile)
     env["PYTHONUNBUFFERED"] = "1"
     return env
 
 
-def _dds_profile():
+def project_dds_profile():
+    """Path of the project's Fast DDS profile file config/fastdds.xml, or None."""
     try:
         from swqa_core.config_paths import config_dir
         path = config_dir() / "fastdds.xml"

@@ -14,6 +14,7 @@ from rclpy.experimental import EventsExecutor
 from rclpy.signals import SignalHandlerOptions
 
 from swqa_core.errors import SwqaError
+from swqa_graph.processes import project_dds_profile
 
 __all__ = ["run_node", "spin_until_finished", "main_wrapper", "use_project_dds_profile"]
 
@@ -21,15 +22,9 @@ __all__ = ["run_node", "spin_until_finished", "main_wrapper", "use_project_dds_p
 def use_project_dds_profile():
     """Point Fast DDS at config/fastdds.xml (short reliability timers) unless the user chose
     a profile file already. Must run before rclpy.init()."""
-    if "FASTRTPS_DEFAULT_PROFILES_FILE" in os.environ:
-        return
-    try:
-        from swqa_core.config_paths import config_dir
-        path = config_dir() / "fastdds.xml"
-    except FileNotFoundError:
-        return
-    if path.is_file():
-        os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(path)
+    path = project_dds_profile()
+    if path and "FASTRTPS_DEFAULT_PROFILES_FILE" not in os.environ:
+        os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = path
 
 
 def spin_until_finished(node, executor):

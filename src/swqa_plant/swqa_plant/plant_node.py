@@ -29,7 +29,8 @@ from swqa_msgs.msg import ControlCommand, PlantState
 from swqa_core.errors import ParameterError
 from swqa_core.simulate import PlantSimulator, initial_state
 from swqa_graph import topics
-from swqa_graph.conversions import command_is_finite, plant_state_to_msg, stamp
+from swqa_graph.conversions import (MalformedMessage, command_is_finite, decode_command,
+                                    plant_state_cdr, stamp)
 from swqa_graph.parameters import declare, declare_scenario, freeze_parameters
 from swqa_graph.spin import main_wrapper
 
@@ -72,7 +73,7 @@ class PlantNode(Node):
         self.state_pub = self.create_publisher(PlantState, topics.PLANT_STATE, topics.DATA_QOS)
         self.clock_pub = self.create_publisher(Clock, topics.CLOCK, topics.CLOCK_QOS)
         self.command_sub = self.create_subscription(
-            ControlCommand, topics.COMMAND, self.on_command, topics.DATA_QOS)
+            ControlCommand, topics.COMMAND, self.on_command, topics.DATA_QOS, raw=True)
         if self.wait_for_recorder:
             self.create_subscription(Bool, topics.RECORDER_READY, self.on_recorder_ready,
                                      topics.LATCHED_QOS)
@@ -171,8 +172,13 @@ class PlantNode(Node):
             self.tick_timer = self.create_timer(period, self.on_realtime_tick)
 
     # -- commands ---------------------------------------------------------------------
-    def on_command(self, msg):
+    def on_command(self, data):
         if self.finished or not self.started:
+            return
+        try:
+            msg = decode_command(data)
+        except MalformedMessage as exc:
+            self._reject(f"malformed command ({exc})")
             return
         if not command_is_finite(msg):
             self._reject(f"command {msg.sequence} is not finite "
@@ -254,7 +260,7 @@ class PlantNode(Node):
         dist = self.disturbance(t) if self.disturbance.active else (0.0, 0.0)
         # The state first: it is on the lock-step critical path, /clock is not (the
         # reference is published ahead of the clock).
-        self.state_pub.publish(plant_state_to_msg(
+        self.state_pub.publish(plant_state_cdr(
             self.tick, t, state, self.model.air_data(state), self.applied, dist, self.health))
         self.clock_pub.publish(Clock(clock=stamp(t)))
         if self.tick % self.progress_every == 0:

@@ -12,7 +12,7 @@ from swqa_msgs.msg import ReferenceState
 
 from swqa_core.errors import ParameterError
 from swqa_graph import topics
-from swqa_graph.conversions import reference_to_msg
+from swqa_graph.conversions import reference_cdr
 from swqa_graph.parameters import declare, declare_scenario, freeze_parameters
 from swqa_graph.spin import main_wrapper
 
@@ -46,7 +46,7 @@ class ReferenceNode(Node):
         upto = min(current + self.lookahead, self.last_tick)
         while self.next_tick <= upto:
             n = self.next_tick
-            self.pub.publish(reference_to_msg(self.path.sample(sim.tick_time(n)), n))
+            self.pub.publish(reference_cdr(self.path.sample(sim.tick_time(n)), n))
             self.next_tick += 1
 
 
