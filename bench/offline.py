@@ -14,6 +14,16 @@ from swqa_core.scenario import load_scenario
 from swqa_core.simulate import simulate
 
 
+def python_speed_loop(n=1_000_000):
+    """A fixed pure-Python workload [s]: the yardstick that makes one run's time comparable
+    between machines (the offline run is pure-Python float arithmetic too)."""
+    started = time.perf_counter()
+    acc = 0.0
+    for i in range(n):
+        acc += i * 0.5
+    return time.perf_counter() - started
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--runs", type=int, default=20)
@@ -40,6 +50,9 @@ def main():
           f" max {max(times) * 1e3:.2f})")
     print(f"runs per second:        {1.0 / median:8.2f}")
     print(f"faster than real time:  {flight / median:8.1f} x   (target >= 100 x, <= 50 ms)")
+    loop = statistics.median(python_speed_loop() for _ in range(5))
+    print(f"machine yardstick:      {loop * 1e3:8.2f} ms for 1e6 pure-Python float adds "
+          f"(one run = {median / loop:.2f} of them)")
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     print(f"peak memory (process):  {peak:8.1f} MiB")
 
