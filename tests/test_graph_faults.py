@@ -90,6 +90,7 @@ def test_controller_rejects_bad_plant_states(graph, probe):
     ref_pub.publish(reference_to_msg(ref0, 0))
     state_pub.publish(PlantState(sequence=0, t=0.0, x=math.nan, z=ref0.Z, pitch=ref0.theta))
     state_pub.publish(PlantState(sequence=0, t=0.0123, x=ref0.X, z=ref0.Z, pitch=ref0.theta))
+    state_pub.publish(b"\x00\x01\x00\x00" + bytes(11))   # too short for a PlantState
     probe.spin_until(lambda: False, 1.0)
     assert commands == []                                  # neither was answered
     state_pub.publish(PlantState(sequence=0, t=0.0, x=ref0.X, z=ref0.Z, x_dot=ref0.X_dot,
@@ -98,4 +99,4 @@ def test_controller_rejects_bad_plant_states(graph, probe):
     assert math.isfinite(commands[0].thrust)
     out = node.output()
     assert "plant state 0 is not finite" in out and "off the 200 Hz grid" in out
-    assert "2 so far" in out
+    assert "malformed plant state" in out and "3 so far" in out
