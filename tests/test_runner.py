@@ -58,3 +58,41 @@ def test_realtime_run_reports_late_commands(tmp_path):
     assert 4.5 <= plant["wall_time"] <= 7.5
     assert 0.004 <= plant["period_p50"] <= 0.006
     assert "late / rejected commands" in proc.stdout
+
+
+def test_runner_flies_a_swapped_controller(tmp_path):
+    """--controller runs another executable in the controller's place: the open-loop trim
+    controller, started through a wrapper script of the user's, flies what the offline
+    simulator flies with F = 0 and no filter, and falls."""
+    import os
+    import numpy as np
+    wrapper = tmp_path / "my_controller"
+    wrapper.write_text("#!/bin/sh\nexec " + str(executable("swqa_controller", "trim_controller"))
+                       + ' "$@"\n')
+    os.chmod(wrapper, 0o755)
+    proc, summary = run(tmp_path, "S1", "--bag", "open_loop", "--controller", str(wrapper))
+    assert proc.returncode == 1 and "fell" in proc.stderr, proc.stdout[-2000:]
+
+    sc = load_scenario("S1")
+    model = sc.model()
+    path = sc.reference_path(model)
+    design = sc.controller_design(path)
+
+    class OpenLoop:                   # the design with F = 0 (the filter is off in S1)
+        def control_law(self, period):
+            law = design.control_law(period)
+            law.gain = np.zeros((2, 6))
+            return law
+
+    offline = flight_metrics(simulate(sc, OpenLoop(), path, model).record, model,
+                             sc.path.t_N, sc.no_fall)
+    for key, value in offline.items():
+        assert summary["metrics"][key] == pytest.approx(value, rel=1e-12, abs=1e-12), key
+    assert summary["plant"]["rejected"] == 0
+    assert summary["counts"] == {t: 1001 for t in ("/swqa/reference", "/swqa/plant/state",
+                                                   "/swqa/controller/command", "/clock")}
+
+
+def test_runner_rejects_an_unknown_controller(tmp_path):
+    proc, _ = run(tmp_path, "S1", "--controller", "swqa_controller:no_such_node")
+    assert proc.returncode == 2 and "no_such_node" in proc.stderr

@@ -16,5 +16,8 @@ setup(
     maintainer_email="swqa-sil@example.com",
     description="LQ state feedback plus Beard-Jones filter controller of the SWQA at a fixed rate.",
     license="Apache-2.0",
-    entry_points={"console_scripts": ["controller_node = swqa_controller.controller_node:main"]},
+    entry_points={"console_scripts": [
+        "controller_node = swqa_controller.controller_node:main",
+        "trim_controller = swqa_controller.trim_controller:main",
+    ]},
 )

@@ -1,6 +1,7 @@
 """swqa-run: fly a scenario through the ROS graph, record it, print the result.
 
     swqa-run S2 [--bag NAME] [--realtime] [--set section.key=value ...]
+                [--controller PACKAGE:EXECUTABLE | --controller PATH]
 
 Starts the recorder, reference, controller and plant as separate processes from their
 installed executables (what ``ros2 run`` starts), on a ROS_DOMAIN_ID of this run's own
@@ -8,6 +9,11 @@ with loopback-only discovery; shows the sim time flown; stops the nodes with SIG
 the end; reads the bag back (mcap, no ROS) and prints the metrics. Exit status: 0 on
 success; 1 when a node failed, a message was lost, a topic is missing, or the aircraft
 fell; 2 for invalid arguments.
+
+``--controller`` flies another controller in place of swqa_controller/controller_node
+(swqa_controller:trim_controller, the open-loop baseline, is the template); it gets the
+same parameters, and ControllerStatus, which only our controller publishes, is then not
+recorded.
 """
 
 import argparse
@@ -25,7 +31,9 @@ from swqa_core.errors import ParameterError
 from swqa_core.metrics import flight_metrics
 from swqa_core.scenario import load_scenario, parse_overrides
 from swqa_core.summary import format_metrics
-from swqa_graph.processes import NodeProcess, clean_shared_memory, domain_lease, ros_env
+from swqa_graph import topics
+from swqa_graph.processes import (NodeProcess, clean_shared_memory, domain_lease,
+                                  resolve_executable, ros_env)
 
 __all__ = ["main", "run_scenario", "parse_overrides", "ros_parameter_args"]
 
@@ -58,8 +66,11 @@ class RunResult:
 
 
 def run_scenario(scenario_name, bag_dir, overrides=None, realtime=False, timeout=300.0,
-                 progress=None, log_dir=None, stop_grace=10.0):
-    """Fly ``scenario_name`` through the graph into ``bag_dir``; return a RunResult."""
+                 progress=None, log_dir=None, stop_grace=10.0, controller=None):
+    """Fly ``scenario_name`` through the graph into ``bag_dir``; return a RunResult.
+
+    ``controller``: None for swqa_controller/controller_node, else the path of another
+    controller executable (see resolve_executable)."""
     overrides = overrides or {}
     scenario = load_scenario(scenario_name, overrides)
     result = RunResult()
@@ -68,16 +79,20 @@ def run_scenario(scenario_name, bag_dir, overrides=None, realtime=False, timeout
     if log_dir.exists():
         shutil.rmtree(log_dir)
     common = ["-p", f"scenario:={scenario_name}", *ros_parameter_args(overrides)]
+    recorded = [t for t in topics.GRAPH_TOPICS if controller is None or t != topics.STATUS]
     with domain_lease() as domain:
         env = ros_env(domain)
         recorder = NodeProcess("recorder", "swqa_bag", "recorder", [
             "-p", f"bag:={result.bag}", "-p", f"scenario:={scenario_name}",
+            "-p", f"topics:={json.dumps(recorded)}",
             "-p", f"scenario_overrides:={json.dumps(json.dumps(overrides))}"], env, log_dir)
+        controller_args = common + ["-p", "use_sim_time:=true"]
         others = [
             NodeProcess("reference", "swqa_reference", "reference_node",
                         common + ["-p", "use_sim_time:=true"], env, log_dir),
-            NodeProcess("controller", "swqa_controller", "controller_node",
-                        common + ["-p", "use_sim_time:=true"], env, log_dir),
+            NodeProcess("controller", "swqa_controller", "controller_node", controller_args,
+                        env, log_dir) if controller is None else
+            NodeProcess("controller", None, str(controller), controller_args, env, log_dir),
         ]
         plant = NodeProcess("plant", "swqa_plant", "plant_node", common + [
             "-p", f"mode:={'realtime' if realtime else 'lock_step'}",
@@ -173,10 +188,13 @@ def main(argv=None):
     parser.add_argument("--overwrite", action="store_true", help="replace an existing bag")
     parser.add_argument("--timeout", type=float, default=300.0, help="[s] give up after")
     parser.add_argument("--json", help="also write the summary as JSON to this path")
+    parser.add_argument("--controller", metavar="PACKAGE:EXECUTABLE|PATH",
+                        help="fly this controller instead of swqa_controller:controller_node")
     args = parser.parse_args(argv)
     try:
         overrides = parse_overrides(args.set)
         load_scenario(args.scenario, overrides)
+        controller = resolve_executable(args.controller) if args.controller else None
     except (ParameterError, FileNotFoundError) as exc:
         print(f"swqa-run: {exc}", file=sys.stderr)
         return 2
@@ -199,9 +217,9 @@ def main(argv=None):
             print(f"  flying {args.scenario}: t = {t:5.2f} / {total:g} s", flush=True)
 
     print(f"swqa-run: {args.scenario} in {'real time' if args.realtime else 'lock-step'} "
-          f"-> {bag_dir}", flush=True)
+          f"-> {bag_dir}" + (f", controller {controller}" if controller else ""), flush=True)
     result = run_scenario(args.scenario, bag_dir, overrides, args.realtime, args.timeout,
-                          progress)
+                          progress, controller=controller)
     if tty:
         print()
     print("\n".join(summary_lines(Path(args.scenario).stem, result)))

@@ -73,12 +73,25 @@ def executable(package, name):
     return path
 
 
+def resolve_executable(spec):
+    """``package:executable`` (found as ``ros2 run`` finds it) or a path to an executable
+    file; the path of the executable. FileNotFoundError when there is none."""
+    if ":" in spec and "/" not in spec.split(":", 1)[0]:
+        return executable(*spec.split(":", 1))
+    path = Path(spec)
+    if not (path.is_file() and os.access(path, os.X_OK)):
+        raise FileNotFoundError(f"{spec}: neither package:executable nor an executable file")
+    return path.resolve()
+
+
 class NodeProcess:
-    """One node process with its output captured in ``log_dir/<label>.log``."""
+    """One node process with its output captured in ``log_dir/<label>.log``; ``package``
+    None runs ``name`` as a path."""
 
     def __init__(self, label, package, name, ros_args=(), env=None, log_dir=None):
         self.label = label
-        self.cmd = [str(executable(package, name)), "--ros-args", *ros_args]
+        program = executable(package, name) if package is not None else Path(name)
+        self.cmd = [str(program), "--ros-args", *ros_args]
         log_dir = Path(log_dir or ".")
         log_dir.mkdir(parents=True, exist_ok=True)
         self.log_path = log_dir / f"{label}.log"
