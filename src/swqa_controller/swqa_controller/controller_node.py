@@ -56,11 +56,17 @@ class ControllerNode(Node):
         self.rejected += 1
         self.get_logger().warning(f"rejected: {reason}; {self.rejected} so far")
 
-    def on_state(self, data):
+    def _decode(self, decode, data, what):
+        """The Record of ``data``, or None (rejected and counted) when it is malformed."""
         try:
-            msg = decode_plant_state(data)
+            return decode(data)
         except MalformedMessage as exc:
-            self._reject(f"malformed plant state ({exc})")
+            self._reject(f"malformed {what} ({exc})")
+            return None
+
+    def on_state(self, data):
+        msg = self._decode(decode_plant_state, data, "plant state")
+        if msg is None:
             return
         values = msg_to_state(msg) + (msg.t,)
         if not all(math.isfinite(v) for v in values):
@@ -77,10 +83,8 @@ class ControllerNode(Node):
         self._try_step()
 
     def on_reference(self, data):
-        try:
-            msg = decode_reference(data)
-        except MalformedMessage as exc:
-            self._reject(f"malformed reference ({exc})")
+        msg = self._decode(decode_reference, data, "reference")
+        if msg is None:
             return
         if msg.sequence >= self.next_tick:
             self.references[msg.sequence] = msg
