@@ -33,7 +33,7 @@ from swqa_core.scenario import load_scenario, parse_overrides
 from swqa_core.summary import format_metrics
 from swqa_graph import topics
 from swqa_graph.processes import (NodeProcess, clean_shared_memory, domain_lease,
-                                  resolve_executable, ros_env)
+                                  executable, resolve_executable, ros_env)
 
 __all__ = ["main", "run_scenario", "parse_overrides", "ros_parameter_args"]
 
@@ -80,19 +80,18 @@ def run_scenario(scenario_name, bag_dir, overrides=None, realtime=False, timeout
         shutil.rmtree(log_dir)
     common = ["-p", f"scenario:={scenario_name}", *ros_parameter_args(overrides)]
     recorded = [t for t in topics.GRAPH_TOPICS if controller is None or t != topics.STATUS]
+    controller = controller or executable("swqa_controller", "controller_node")
     with domain_lease() as domain:
         env = ros_env(domain)
         recorder = NodeProcess("recorder", "swqa_bag", "recorder", [
             "-p", f"bag:={result.bag}", "-p", f"scenario:={scenario_name}",
             "-p", f"topics:={json.dumps(recorded)}",
             "-p", f"scenario_overrides:={json.dumps(json.dumps(overrides))}"], env, log_dir)
-        controller_args = common + ["-p", "use_sim_time:=true"]
         others = [
             NodeProcess("reference", "swqa_reference", "reference_node",
                         common + ["-p", "use_sim_time:=true"], env, log_dir),
-            NodeProcess("controller", "swqa_controller", "controller_node", controller_args,
-                        env, log_dir) if controller is None else
-            NodeProcess("controller", None, str(controller), controller_args, env, log_dir),
+            NodeProcess("controller", None, str(controller),
+                        common + ["-p", "use_sim_time:=true"], env, log_dir),
         ]
         plant = NodeProcess("plant", "swqa_plant", "plant_node", common + [
             "-p", f"mode:={'realtime' if realtime else 'lock_step'}",

@@ -15,7 +15,7 @@ from rclpy.node import Node
 from swqa_msgs.msg import ControlCommand, ControllerStatus, PlantState, ReferenceState
 
 from swqa_graph import topics
-from swqa_graph.conversions import (MalformedMessage, command_cdr, decode_plant_state,
+from swqa_graph.conversions import (command_cdr, decode_or_reject, decode_plant_state,
                                     decode_reference, msg_to_reference, msg_to_state,
                                     status_cdr)
 from swqa_graph.parameters import declare, declare_scenario, freeze_parameters
@@ -56,16 +56,8 @@ class ControllerNode(Node):
         self.rejected += 1
         self.get_logger().warning(f"rejected: {reason}; {self.rejected} so far")
 
-    def _decode(self, decode, data, what):
-        """The Record of ``data``, or None (rejected and counted) when it is malformed."""
-        try:
-            return decode(data)
-        except MalformedMessage as exc:
-            self._reject(f"malformed {what} ({exc})")
-            return None
-
     def on_state(self, data):
-        msg = self._decode(decode_plant_state, data, "plant state")
+        msg = decode_or_reject(decode_plant_state, data, self._reject, "plant state")
         if msg is None:
             return
         values = msg_to_state(msg) + (msg.t,)
@@ -83,7 +75,7 @@ class ControllerNode(Node):
         self._try_step()
 
     def on_reference(self, data):
-        msg = self._decode(decode_reference, data, "reference")
+        msg = decode_or_reject(decode_reference, data, self._reject, "reference")
         if msg is None:
             return
         if msg.sequence >= self.next_tick:

@@ -42,13 +42,14 @@ class MalformedMessage(ValueError):
     """Bytes that are not a plain little-endian CDR encoding of the expected type."""
 
 
-def _leaves(msg_class, prefix=""):
-    """(name, kind, code, size, count) for every leaf field of ``msg_class``, in order;
+def _leaves(msg_class, path=()):
+    """(path, kind, code, size, count) for every leaf field of ``msg_class``, in order;
+    path is the attribute names from the message down (``("header", "stamp", "sec")``),
     kind is "fixed" or "string"."""
     from rosidl_parser.definition import (Array, BasicType, NamespacedType,
                                           UnboundedString)
     for name, slot in zip(msg_class.get_fields_and_field_types(), msg_class.SLOT_TYPES):
-        full = prefix + name
+        full = path + (name,)
         if isinstance(slot, BasicType):
             code, size = _BASIC[slot.typename]
             yield full, "fixed", code, size, 1
@@ -59,7 +60,7 @@ def _leaves(msg_class, prefix=""):
             yield full, "string", None, 4, 1
         elif isinstance(slot, NamespacedType):
             module = importlib.import_module(".".join(slot.namespaces))
-            yield from _leaves(getattr(module, slot.name), full + "_")
+            yield from _leaves(getattr(module, slot.name), full)
         else:
             raise TypeError(f"{msg_class.__name__}.{name}: {type(slot).__name__} fields "
                             f"are not supported by CdrCodec")
@@ -76,7 +77,9 @@ class CdrCodec:
     def __init__(self, msg_class):
         self.msg_class = msg_class
         leaves = list(_leaves(msg_class))
-        self.Record = namedtuple(msg_class.__name__ + "Record", [leaf[0] for leaf in leaves])
+        self._paths = [leaf[0] for leaf in leaves]
+        self.Record = namedtuple(msg_class.__name__ + "Record",
+                                 ["_".join(path) for path in self._paths])
         self._arrays = {i for i, leaf in enumerate(leaves) if leaf[4] > 1}
         # Runs of fixed-size leaves between strings: ("fixed", [(index, code, size,
         # count), ...]) or ("string", index). Each run's struct depends on where it
@@ -163,29 +166,24 @@ class CdrCodec:
     def to_msg(self, record):
         """The rclpy message of ``record``."""
         msg = self.msg_class()
-        for name, value in zip(self.Record._fields, record):
-            target, attr = self._resolve(msg, name)
-            setattr(target, attr, list(value) if isinstance(value, tuple) else value)
+        for path, value in zip(self._paths, record):
+            setattr(self._parent(msg, path), path[-1],
+                    list(value) if isinstance(value, tuple) else value)
         return msg
 
     def from_msg(self, msg):
         """The Record of an rclpy message."""
         values = []
-        for index, name in enumerate(self.Record._fields):
-            target, attr = self._resolve(msg, name)
-            value = getattr(target, attr)
+        for index, path in enumerate(self._paths):
+            value = getattr(self._parent(msg, path), path[-1])
             if index in self._arrays:
                 value = tuple(value.tolist() if hasattr(value, "tolist") else value)
             values.append(value)
         return self.Record._make(values)
 
-    def _resolve(self, msg, name):
-        """(object, attribute) of a flattened leaf name such as ``header_stamp_sec``."""
-        target = msg
-        while True:
-            fields = target.get_fields_and_field_types()
-            if name in fields:
-                return target, name
-            head = next(f for f in fields if name.startswith(f + "_")
-                        and not isinstance(getattr(target, f), (int, float, str, bool)))
-            target, name = getattr(target, head), name[len(head) + 1:]
+    @staticmethod
+    def _parent(msg, path):
+        """The (nested) message that holds the leaf at ``path``."""
+        for name in path[:-1]:
+            msg = getattr(msg, name)
+        return msg

@@ -19,7 +19,8 @@ from swqa_graph.cdr import CdrCodec, MalformedMessage
 __all__ = ["stamp", "reference_to_msg", "msg_to_reference", "plant_state_to_msg",
            "msg_to_state", "command_to_msg", "status_to_msg", "command_is_finite",
            "reference_cdr", "plant_state_cdr", "command_cdr", "status_cdr",
-           "decode_reference", "decode_plant_state", "decode_command", "MalformedMessage"]
+           "decode_reference", "decode_plant_state", "decode_command", "decode_or_reject",
+           "MalformedMessage"]
 
 REFERENCE_CODEC = CdrCodec(ReferenceState)
 PLANT_STATE_CODEC = CdrCodec(PlantState)
@@ -29,6 +30,15 @@ STATUS_CODEC = CdrCodec(ControllerStatus)
 decode_reference = REFERENCE_CODEC.decode
 decode_plant_state = PLANT_STATE_CODEC.decode
 decode_command = COMMAND_CODEC.decode
+
+
+def decode_or_reject(decode, data, reject, what):
+    """``decode(data)``, or None after ``reject(reason)`` when the bytes are malformed."""
+    try:
+        return decode(data)
+    except MalformedMessage as exc:
+        reject(f"malformed {what} ({exc})")
+        return None
 
 # ReferenceSample attribute -> ReferenceState field.
 _REF_FIELDS = {

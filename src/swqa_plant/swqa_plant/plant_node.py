@@ -29,7 +29,7 @@ from swqa_msgs.msg import ControlCommand, PlantState
 from swqa_core.errors import ParameterError
 from swqa_core.simulate import PlantSimulator, initial_state
 from swqa_graph import topics
-from swqa_graph.conversions import (MalformedMessage, command_is_finite, decode_command,
+from swqa_graph.conversions import (command_is_finite, decode_command, decode_or_reject,
                                     plant_state_cdr, stamp)
 from swqa_graph.parameters import declare, declare_scenario, freeze_parameters
 from swqa_graph.spin import main_wrapper
@@ -175,10 +175,8 @@ class PlantNode(Node):
     def on_command(self, data):
         if self.finished or not self.started:
             return
-        try:
-            msg = decode_command(data)
-        except MalformedMessage as exc:
-            self._reject(f"malformed command ({exc})")
+        msg = decode_or_reject(decode_command, data, self._reject, "command")
+        if msg is None:
             return
         if not command_is_finite(msg):
             self._reject(f"command {msg.sequence} is not finite "
