@@ -30,7 +30,7 @@ test: setup
 	@$(ENV) python -m pytest tests $(PYTEST_ARGS)
 
 reproduce: setup
-	@$(ENV) python -m swqa_core.reproduce --json docs/reproduction.json --update-doc docs/reproduction.md
+	@$(ENV) swqa-reproduce --json docs/reproduction.json --update-doc docs/reproduction.md
 
 # docs/figures: S1, S2, S3 flown through the graph, then the paper's Fig. 2 and Fig. 3.
 figures: setup

@@ -11,7 +11,7 @@ import statistics
 import time
 
 from swqa_core.scenario import load_scenario
-from swqa_core.simulate import simulate
+from swqa_core.sim.simulate import simulate
 
 
 def python_speed_loop(n=1_000_000):

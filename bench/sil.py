@@ -59,7 +59,7 @@ def critical_path_compute(scenario="S2", repeats=2000):
     the controller decodes the state, steps the control law and encodes the command."""
     import time
     from swqa_core.scenario import load_scenario
-    from swqa_core.simulate import PlantSimulator, initial_state
+    from swqa_core.sim.plant import PlantSimulator, initial_state
     from swqa_graph.conversions import (command_cdr, decode_command, decode_plant_state,
                                         msg_to_state, plant_state_cdr)
     sc = load_scenario(scenario)

@@ -63,7 +63,7 @@ def test_plant_publishes_the_bytes_of_its_message():
     """What the plant node publishes (plant_state_cdr) reads back, through rclpy, as the
     message plant_state_to_msg builds from the same values."""
     from swqa_core.scenario import load_scenario
-    from swqa_core.simulate import initial_state
+    from swqa_core.sim.plant import initial_state
     sc = load_scenario("S2")
     model = sc.model()
     state = initial_state(sc.reference_path(model).sample(0.0))

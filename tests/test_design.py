@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from swqa_core.beard_jones import coefficients_from_poles, design_beard_jones
-from swqa_core.controller_design import DesignConfig, FilterConfig, design_controller
+from swqa_core.design.beard_jones import coefficients_from_poles, design_beard_jones
+from swqa_core.design.controller_design import DesignConfig, FilterConfig, design_controller
 from swqa_core.errors import DesignError
-from swqa_core.linear_model import input_matrix, model_matrices
-from swqa_core.lq_design import lq_design, stability_margins
+from swqa_core.design.linear_model import input_matrix, model_matrices
+from swqa_core.design.lq_design import lq_design, stability_margins
 from swqa_core.paper_values import ABAR_V2, EIG_V5, F_V4, TABLE_I
 
 Q0 = np.diag([1, 1, 1, 1, 2, 2.0])
@@ -93,7 +93,7 @@ def test_printed_filter_gains_are_an_option(paper_path):
 
 
 def test_filter_check_catches_wrong_coefficients(model, printed):
-    from swqa_core.beard_jones import BeardJonesGains, designed_poles
+    from swqa_core.design.beard_jones import BeardJonesGains, designed_poles
     from swqa_core.errors import DesignError
     b = input_matrix(model.params)
     wrong = BeardJonesGains(k11=8.5, k12=18.0625, k21=77.14, k22=1851.97, k23=14051.87, k24=30000.0)

@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from swqa_core.control_law import incremental_state
-from swqa_core.dynamics import LongitudinalModel, rk4_hold, wrap_angle
-from swqa_core.linear_model import input_matrix, linearize
-from swqa_core.reference import PathConfig, ReferencePath, partition_times
+from swqa_core.control.lq_bj import incremental_state
+from swqa_core.model.dynamics import LongitudinalModel, rk4_hold, wrap_angle
+from swqa_core.design.linear_model import input_matrix, linearize
+from swqa_core.design.reference import PathConfig, ReferencePath, partition_times
 
 TIMES = [0.0, 0.3, 1.2, 2.5, 3.1, 4.0, 4.7, 5.0]
 

@@ -6,7 +6,7 @@ from swqa_msgs.msg import ControlCommand, ControllerStatus, PlantState
 
 from graph_helpers import start_graph, subscribe, summary
 from swqa_core.scenario import load_scenario
-from swqa_core.simulate import simulate
+from swqa_core.sim.simulate import simulate
 from swqa_graph import topics
 
 

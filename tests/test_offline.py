@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from swqa_core.metrics import flight_metrics
+from swqa_core.analysis.metrics import flight_metrics
 from swqa_core.scenario import load_scenario
-from swqa_core.simulate import simulate
+from swqa_core.sim.simulate import simulate
 
 
 @pytest.fixture(scope="module")

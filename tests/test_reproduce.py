@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from swqa_core.paper_values import EIG_V5, F_V4, TABLE_I
-from swqa_core.reproduce import blocks
+from swqa_core.analysis.reproduce import blocks
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -19,7 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def reproduced(tmp_path_factory):
     out = tmp_path_factory.mktemp("repro") / "r.json"
     started = time.monotonic()
-    proc = subprocess.run([sys.executable, "-m", "swqa_core.reproduce", "--json", str(out)],
+    proc = subprocess.run([sys.executable, "-m", "swqa_core.analysis.reproduce", "--json", str(out)],
                           capture_output=True, text=True, check=True)
     elapsed = time.monotonic() - started
     return json.loads(out.read_text()), proc.stdout, elapsed

@@ -5,9 +5,9 @@ import subprocess
 
 import pytest
 
-from swqa_core.metrics import flight_metrics
+from swqa_core.analysis.metrics import flight_metrics
 from swqa_core.scenario import load_scenario
-from swqa_core.simulate import simulate
+from swqa_core.sim.simulate import simulate
 from swqa_graph.processes import executable
 
 

@@ -1,7 +1,14 @@
 # Scenario 1 of the paper (section V-A): state feedback only, no disturbance.
-name: S1
+# Every key not written here takes its schema default, which is the paper's value:
+# `swqa-scenario keys` lists them all (docs/scenarios.md), `swqa-scenario show S1` prints
+# this scenario resolved, with where each value comes from.
 description: "State feedback (IV.5) designed on the printed (V.2); no disturbance."
-aircraft: aircraft.yaml
+aircraft:                        # the real aircraft (paper section II); the design model
+  mass: 1.6                      # [kg]        follows it unless design.aircraft says otherwise
+  inertia_y: 0.048               # [kg m^2]
+  air_density: 1.2               # [kg/m^3]
+  aero: {CL0: 0.1875, CL1: 0.0660, CD0: 0.0212, CD1: 0.0014, CD2: 0.0004,
+         CM0: -0.0134, CM1: 0.0092}  # per degree, as printed
 path:
   t_N: 5.0                       # [s] transition time
   V0: 1.0                        # [m/s]

@@ -9,7 +9,8 @@ package_name = "swqa_core"
 setup(
     name=package_name,
     version="0.1.0",
-    packages=[package_name],
+    packages=[package_name] + [f"{package_name}.{sub}" for sub in (
+        "model", "design", "control", "sim", "analysis", "scenario", "cli")],
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
@@ -23,7 +24,8 @@ setup(
     description="ROS-free model, design and offline simulation of the SWQA take-off.",
     license="Apache-2.0",
     entry_points={"console_scripts": [
-        "swqa-reproduce = swqa_core.reproduce:main",
-        "swqa-simulate = swqa_core.simulate_cli:main",
+        "swqa-reproduce = swqa_core.analysis.reproduce:main",
+        "swqa-simulate = swqa_core.cli.simulate:main",
+        "swqa-scenario = swqa_core.cli.scenario:main",
     ]},
 )

@@ -8,6 +8,7 @@ find_package(std_msgs REQUIRED)
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ReferenceState.msg"
   "msg/PlantState.msg"
+  "msg/MeasuredState.msg"
   "msg/ControlCommand.msg"
   "msg/ControllerStatus.msg"
   DEPENDENCIES std_msgs

@@ -1,28 +1,20 @@
 """Read rosbag2 MCAP bags without ROS: the ``mcap`` library with mcap-ros2-support.
 
-``read_bag(path)`` returns every message, decoded, grouped by topic; ``flight_record``
-turns the graph's topics into the swqa_core FlightRecord the metrics are computed on.
+``read_bag(path)`` returns every message, decoded, grouped by topic; ``read_raw(path)``
+the serialized messages in log-time order, for playing them back. Generic: nothing here
+knows the SWQA graph's topics (swqa_bringup.bag_flight does).
 """
 
 import struct
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
 import yaml
 from mcap.exceptions import EndOfFile, McapError
 from mcap.reader import NonSeekingReader, make_reader
 from mcap_ros2.decoder import DecoderFactory
 
-from swqa_core.metrics import REF_FIELDS, FlightRecord
-
-__all__ = ["BagContents", "RawBag", "read_bag", "read_raw", "bag_file", "flight_record"]
-
-# ReferenceSample attribute -> ReferenceState field (the subset a FlightRecord needs).
-_REF_MSG_FIELDS = {"X": "x", "Z": "z", "X_dot": "x_dot", "Z_dot": "z_dot", "Z_ddot": "z_ddot",
-                   "theta": "pitch", "theta_rate": "pitch_rate", "frame_angle": "frame_angle",
-                   "alpha": "angle_of_attack", "thrust": "thrust", "moment": "pitch_moment",
-                   "lift": "lift", "drag": "drag"}
+__all__ = ["BagContents", "RawBag", "read_bag", "read_raw", "bag_file"]
 
 
 @dataclass
@@ -31,7 +23,6 @@ class BagContents:
     metadata: dict                      # metadata.yaml, parsed (empty if absent)
     messages: dict = field(default_factory=dict)   # topic -> [decoded message]
     log_times: dict = field(default_factory=dict)  # topic -> [ns]
-    publish_times: dict = field(default_factory=dict)
     types: dict = field(default_factory=dict)      # topic -> type name
     channel_metadata: dict = field(default_factory=dict)
     schemas: dict = field(default_factory=dict)    # type -> definition text
@@ -113,39 +104,6 @@ def _collect(out, iterator):
         topic = channel.topic
         out.messages.setdefault(topic, []).append(decoded)
         out.log_times.setdefault(topic, []).append(message.log_time)
-        out.publish_times.setdefault(topic, []).append(message.publish_time)
         out.types[topic] = schema.name
         out.channel_metadata[topic] = dict(channel.metadata)
         out.schemas[schema.name] = schema.data.decode()
-
-
-def flight_record(contents, limits):
-    """FlightRecord of a bag of the graph (states 0..n, their references and commands).
-
-    The thrust of sample i < n is the one the plant applied over period i (PlantState
-    i+1); the last is the answering command after ``limits``, as in the offline record.
-    """
-    states = {m.sequence: m for m in contents.messages.get("/swqa/plant/state", [])}
-    refs = {m.sequence: m for m in contents.messages.get("/swqa/reference", [])}
-    cmds = {m.sequence: m for m in contents.messages.get("/swqa/controller/command", [])}
-    n = max(states) if states else -1
-    seqs = [s for s in range(n + 1) if s in states and s in refs]
-    if len(seqs) != n + 1 or n < 1:
-        raise ValueError(f"bag {contents.path}: states or references missing "
-                         f"({len(states)} states, {len(refs)} references, last {n})")
-    st = [states[s] for s in seqs]
-    thrust, moment = [], []
-    for s in seqs[:-1]:
-        thrust.append(states[s + 1].thrust)
-        moment.append(states[s + 1].pitch_moment)
-    last = cmds.get(n)
-    t_last, m_last = (limits.apply(last.thrust, last.pitch_moment)[:2] if last is not None
-                      else (np.nan, np.nan))
-    thrust.append(t_last)
-    moment.append(m_last)
-    return FlightRecord(
-        t=np.array([m.t for m in st]),
-        state=np.array([[m.x, m.z, m.x_dot, m.z_dot, m.pitch, m.pitch_rate] for m in st]),
-        ref={f: np.array([getattr(refs[s], _REF_MSG_FIELDS[f]) for s in seqs])
-             for f in REF_FIELDS},
-        thrust=np.array(thrust), moment=np.array(moment))

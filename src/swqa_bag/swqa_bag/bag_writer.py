@@ -97,6 +97,10 @@ class BagWriter:
         if self.last_ns is None or log_time_ns > self.last_ns:
             self.last_ns = log_time_ns
 
+    def add_metadata(self, name, data):
+        """An MCAP metadata record ``name`` holding the str -> str mapping ``data``."""
+        self._writer.add_metadata(name, {str(k): str(v) for k, v in data.items()})
+
     def flush(self):
         """Finalize the open chunk and hand it to the OS."""
         self._writer.flush()

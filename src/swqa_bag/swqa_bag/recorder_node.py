@@ -8,8 +8,14 @@ plant can start: nothing is missed at the beginning.
 SIGINT or SIGTERM: it keeps taking the messages received before the signal (each
 topic's queue is drained until a message received after the signal shows up on it, or
 none has come for ``drain_idle`` seconds; at most ``drain_max``), writes them, closes the
-MCAP file and writes metadata.yaml, then prints a report (per topic: received, written; lost plant
-sequence numbers; topics that never appeared) and exits 0. The executor is the
+MCAP file and writes metadata.yaml, then prints a report (per topic: received, written,
+lost sequence numbers; topics that never appeared; whether every node announced the same
+scenario) and exits 0.
+
+The resolved scenario the nodes announce on /swqa/scenario is recorded like any topic and
+also stored, with the project version, in metadata.yaml's custom_data
+(``swqa.resolved_scenario``, ``swqa.version``) and in an MCAP metadata record ``swqa``:
+a bag says by itself what was flown. The executor is the
 single-threaded one: the events executor cannot deliver message info (receive and send
 times) to a callback, and it takes one message per wait: after each wait the recorder
 takes every pending message of every subscription in one go (``take_pending``), which
@@ -19,7 +25,6 @@ multiplies its throughput (bench/record.py).
 import importlib
 import json
 import signal
-import struct
 import time
 
 import rclpy
@@ -30,21 +35,19 @@ from std_msgs.msg import Bool
 
 from swqa_bag.bag_writer import COMPRESSIONS, BagWriter, qos_profile_dict
 from swqa_core.errors import ParameterError
+from swqa_core.version import project_version
 from swqa_graph import topics
-from swqa_graph.parameters import declare
+from swqa_graph.cdr import CdrCodec, MalformedMessage
+from swqa_graph.parameters import declare, reject_undeclared
 from swqa_graph.spin import run_node
 
+# Types whose messages carry a ``sequence`` (one per tick): the recorder checks each
+# topic of these for gaps as it records.
+_SEQUENCED = ("swqa_msgs/msg/ReferenceState", "swqa_msgs/msg/PlantState",
+              "swqa_msgs/msg/MeasuredState", "swqa_msgs/msg/ControlCommand",
+              "swqa_msgs/msg/ControllerStatus")
+
 __all__ = ["RecorderNode", "main"]
-
-
-def header_sequence(data):
-    """The ``uint64 sequence`` that follows ``std_msgs/Header`` in a CDR message (our
-    PlantState): read in place, without deserializing the message."""
-    little = data[1] == 1                       # encapsulation: CDR_LE = 0x0001
-    body = memoryview(data)[4:]
-    strlen = struct.unpack_from("<I" if little else ">I", body, 8)[0]
-    offset = (12 + strlen + 7) & ~7             # uint64 aligned to 8 after the string
-    return struct.unpack_from("<Q" if little else ">Q", body, offset)[0]
 
 
 def message_class(type_name):
@@ -66,11 +69,7 @@ class RecorderNode(Node):
         self.drain_idle = declare(self, "drain_idle", 0.3,
                                   "[s] on stop, quiet time that ends the drain")
         self.drain_max = declare(self, "drain_max", 5.0, "[s] on stop, longest drain")
-        self.sequence_topic = declare(self, "sequence_topic", topics.PLANT_STATE,
-                                      "topic whose sequence numbers reveal lost messages")
-        scenario = declare(self, "scenario", "", "scenario flown, kept in the bag's custom_data")
-        overrides = declare(self, "scenario_overrides", "{}",
-                            "JSON of the scenario overrides the nodes were given")
+        reject_undeclared(self)
         if not bag:
             raise ParameterError("parameter bag is required (the output bag directory)")
         if compression not in COMPRESSIONS:
@@ -84,14 +83,12 @@ class RecorderNode(Node):
             self.writer = BagWriter(bag, chunk_size=chunk_size, compression=compression)
         except FileExistsError as exc:
             raise ParameterError(f"parameter bag: {exc}") from None
-        if scenario:
-            self.writer.custom_data = {"swqa.scenario": scenario,
-                                       "swqa.scenario_overrides": overrides}
         self.subs = {}
         self.handlers = {}
         self.received = {t: 0 for t in self.topic_names}
-        self.lost = 0
-        self.next_sequence = None
+        self.lost = {t: 0 for t in self.topic_names}
+        self.next_sequence = {}
+        self.scenarios = []           # distinct resolved scenarios announced, in order
         self.stop_ns = None           # receive time of the stop signal, once stopping
         self.after_stop = set()       # topics that delivered a message received after it
         self.last_wall = {}           # topic -> monotonic time of its last message
@@ -118,7 +115,7 @@ class RecorderNode(Node):
                 reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
                 durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
             self.writer.add_topic(topic, type_name, [qos_profile_dict(q) for q in offered])
-            self.handlers[topic] = self._callback(topic)
+            self.handlers[topic] = self._callback(topic, type_name)
             self.subs[topic] = self.create_subscription(
                 message_class(type_name), topic, self.handlers[topic], qos, raw=True)
             self.get_logger().info(f"subscribed {topic} [{type_name}]: "
@@ -129,8 +126,10 @@ class RecorderNode(Node):
             self.ready_pub.publish(Bool(data=True))
             self.get_logger().info("all publishers matched: ready")
 
-    def _callback(self, topic):
-        is_sequenced = topic == self.sequence_topic
+    def _callback(self, topic, type_name):
+        codec = CdrCodec(message_class(type_name)) if (
+            type_name in _SEQUENCED or type_name == "std_msgs/msg/String") else None
+        is_scenario = topic == topics.SCENARIO
 
         def on_message(data, info):
             self.last_wall[topic] = time.monotonic()
@@ -140,8 +139,18 @@ class RecorderNode(Node):
             self.received[topic] += 1
             self.writer.write(topic, data, info["received_timestamp"],
                               info["source_timestamp"], self.received[topic])
-            if is_sequenced:
-                self._check_sequence(header_sequence(data))
+            if codec is None:
+                return
+            try:
+                msg = codec.decode(data)
+            except MalformedMessage as exc:
+                self.get_logger().warning(f"{topic}: a message that is not {type_name}: {exc}")
+                return
+            if is_scenario:
+                if msg.data not in self.scenarios:
+                    self.scenarios.append(msg.data)
+            elif type_name in _SEQUENCED:
+                self._check_sequence(topic, msg.sequence)
         return on_message
 
     def take_pending(self):
@@ -158,12 +167,13 @@ class RecorderNode(Node):
                     taken += 1
         return taken
 
-    def _check_sequence(self, seq):
-        if self.next_sequence is not None and seq > self.next_sequence:
-            self.lost += seq - self.next_sequence
-            self.get_logger().warning(f"lost {seq - self.next_sequence} messages of "
-                                      f"{self.sequence_topic} before sequence {seq}")
-        self.next_sequence = max(seq + 1, self.next_sequence or 0)
+    def _check_sequence(self, topic, seq):
+        expected = self.next_sequence.get(topic, 0)
+        if seq > expected:
+            self.lost[topic] += seq - expected
+            self.get_logger().warning(f"lost {seq - expected} messages of {topic} before "
+                                      f"sequence {seq}")
+        self.next_sequence[topic] = max(seq + 1, expected)
 
     # -- stop -------------------------------------------------------------------------
     def begin_stop(self):
@@ -183,10 +193,21 @@ class RecorderNode(Node):
         return {"bag": str(self.writer.bag_dir),
                 "topics": {t: {"received": self.received[t], "written": written.get(t, 0)}
                            for t in self.topic_names},
-                "lost": self.lost,
-                "missing": [t for t in self.topic_names if t not in self.subs]}
+                "lost": {t: n for t, n in self.lost.items() if n},
+                "missing": [t for t in self.topic_names if t not in self.subs],
+                "scenarios": len(self.scenarios)}
 
     def close(self):
+        if self.writer.closed:
+            return
+        if self.scenarios:
+            if len(self.scenarios) > 1:
+                self.get_logger().error(f"the nodes announced {len(self.scenarios)} different "
+                                        f"scenarios; the bag keeps the first")
+            stored = {"swqa.resolved_scenario": self.scenarios[0],
+                      "swqa.version": project_version(), "swqa.layout": "2"}
+            self.writer.custom_data.update(stored)
+            self.writer.add_metadata("swqa", stored)
         self.writer.close()
 
 

@@ -1,13 +1,16 @@
-"""swqa-replay-check: replay a bag's references and plant states into a fresh controller
-and compare its commands with the recorded ones.
+"""swqa-replay-check: replay a bag's references and measured states into a fresh
+controller and compare its commands with the recorded ones.
 
     swqa-replay-check bags/<name> [--set section.key=value ...] [--tolerance 1e-9]
+                      [--scenario NAME|PATH]
 
-The controller is configured from the scenario stored in the bag (plus ``--set``), the
-bag player feeds it /swqa/reference and /swqa/plant/state in lock-step, and every
-command it answers is compared field by field with the command recorded for the same
-sequence number. Identical for an unchanged controller: exit 0. Otherwise a report of
-the largest difference per field and the first time it exceeds the tolerance, exit 1.
+The controller is configured from the resolved scenario stored in the bag (plus
+``--set``; never today's config/), the bag player feeds it /swqa/reference and
+/swqa/plant/measured_state in lock-step, and every command it answers is compared field
+by field with the command recorded for the same sequence number. Identical for an
+unchanged controller: exit 0. Otherwise a report of the largest difference per field and
+the first time it exceeds the tolerance, exit 1. A bad bag, or one of the old layout
+without ``--scenario``: exit 2 with one line naming it.
 """
 
 import argparse
@@ -17,11 +20,14 @@ import sys
 import tempfile
 import time
 
+from pathlib import Path
+
 from swqa_bag.bag_reader import read_bag
-from swqa_bringup.bag_scenario import bag_scenario
-from swqa_bringup.runner import ros_parameter_args, parse_overrides
-from swqa_core.errors import ParameterError
+from swqa_bringup.bag_flight import bag_scenario
+from swqa_core.cli.scenario import ros_params_yaml
+from swqa_core.errors import SwqaError
 from swqa_graph import topics
+from swqa_graph.exit_codes import ExitCode
 from swqa_graph.processes import NodeProcess, domain_lease, ros_env
 
 __all__ = ["main", "compare_commands", "COMMAND_FIELDS"]
@@ -51,19 +57,23 @@ def compare_commands(recorded, replayed, times, tolerance):
     return report
 
 
-def replay(bag, extra, timeout=120.0):
+def replay(bag, sets=(), scenario=None, timeout=120.0):
     """Run the controller against the bag; return (recorded, replayed, times)."""
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
     from swqa_msgs.msg import ControlCommand
 
-    contents = read_bag(bag, topics=[topics.COMMAND, topics.PLANT_STATE])
-    name, overrides, _ = bag_scenario(contents, extra)
+    contents = read_bag(bag, topics=[topics.COMMAND, topics.MEASURED_STATE])
+    resolved = bag_scenario(contents, sets, scenario)
     recorded = {m.sequence: m for m in contents.messages.get(topics.COMMAND, [])}
-    times = {m.sequence: m.t for m in contents.messages.get(topics.PLANT_STATE, [])}
+    times = {m.sequence: m.t for m in contents.messages.get(topics.MEASURED_STATE, [])}
+    if not times:
+        raise ValueError(f"bag {bag} has no {topics.MEASURED_STATE} to replay")
     replayed = {}
     with domain_lease() as domain, tempfile.TemporaryDirectory() as logs:
+        params = Path(logs) / "scenario_params.yaml"
+        params.write_text(ros_params_yaml(resolved))
         env = ros_env(domain)
         os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE",
                                                  "FASTRTPS_DEFAULT_PROFILES_FILE") if k in env})
@@ -74,7 +84,7 @@ def replay(bag, extra, timeout=120.0):
         executor = SingleThreadedExecutor()
         executor.add_node(node)
         controller = NodeProcess("controller", "swqa_controller", "controller_node",
-                                 ["-p", f"scenario:={name}", *ros_parameter_args(overrides)], env, logs)
+                                 ["--params-file", str(params)], env, logs)
         player = None
         try:
             end = time.monotonic() + timeout
@@ -84,7 +94,7 @@ def replay(bag, extra, timeout=120.0):
                 executor.spin_once(timeout_sec=0.05)
             player = NodeProcess("player", "swqa_bag", "player", [
                 "-p", f"bag:={bag}", "-p", "mode:=lock_step",
-                "-p", f"topics:=['{topics.REFERENCE}', '{topics.PLANT_STATE}']"], env, logs)
+                "-p", f"topics:=['{topics.REFERENCE}', '{topics.MEASURED_STATE}']"], env, logs)
             while time.monotonic() < end and len(replayed) < len(recorded):
                 executor.spin_once(timeout_sec=0.05)
                 if player.poll() not in (None, 0):
@@ -106,17 +116,18 @@ def replay(bag, extra, timeout=120.0):
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="swqa-replay-check", description=__doc__.split("\n\n")[0])
     parser.add_argument("bag")
-    parser.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE",
+    parser.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
                         help="change the replayed controller (repeatable)")
+    parser.add_argument("--scenario", help="read the bag against this scenario instead of the "
+                        "one it stores (bags of the old layout)")
     parser.add_argument("--tolerance", type=float, default=1e-9)
     parser.add_argument("--json", help="also write the report to this file")
     args = parser.parse_args(argv)
     try:
-        extra = parse_overrides(args.set)
-        recorded, replayed, times = replay(args.bag, extra)
-    except (ParameterError, ValueError, FileNotFoundError, RuntimeError) as exc:
+        recorded, replayed, times = replay(args.bag, args.set, args.scenario)
+    except (SwqaError, ValueError, OSError, RuntimeError) as exc:
         print(f"swqa-replay-check: {exc}", file=sys.stderr)
-        return 2
+        return ExitCode.BAD_INPUT
     report = compare_commands(recorded, replayed, times, args.tolerance)
     print(f"replayed {len(replayed)} of {len(recorded)} recorded commands of {args.bag}"
           f" (tolerance {args.tolerance:g})")

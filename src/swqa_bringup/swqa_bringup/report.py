@@ -27,10 +27,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from swqa_bag.bag_reader import flight_record, read_bag  # noqa: E402
-from swqa_bringup.bag_scenario import bag_scenario  # noqa: E402
-from swqa_core.metrics import flight_metrics  # noqa: E402
-from swqa_graph import topics  # noqa: E402
+from swqa_bag.bag_reader import read_bag  # noqa: E402
+from swqa_bringup.bag_flight import bag_scenario, flight_record  # noqa: E402
+from swqa_core.analysis.metrics import scenario_metrics  # noqa: E402
+from swqa_core.errors import SwqaError  # noqa: E402
+from swqa_graph import names as topics  # noqa: E402
 
 __all__ = ["main", "load_flight", "PANELS"]
 
@@ -40,13 +41,14 @@ PANELS = ("fig2a_position", "fig2b_output", "fig2c_output_rate", "fig2d_pitch_er
           "fig3a_forces", "fig3b_pitch_moment", "fig3c_alpha")
 
 
-def load_flight(bag):
-    """Series of one bag for the figures, and its metrics."""
+def load_flight(bag, scenario_spec=None):
+    """Series of one bag for the figures, and its metrics (from the bag's own scenario)."""
     contents = read_bag(bag)
-    name, _, scenario = bag_scenario(contents)
+    scenario = bag_scenario(contents, scenario=scenario_spec)
+    name = scenario.name
     model = scenario.model()
-    record = flight_record(contents, scenario.limits)
-    metrics = flight_metrics(record, model, scenario.path.t_N, scenario.no_fall)
+    record = flight_record(contents, scenario.actuators)
+    metrics = scenario_metrics(record, scenario)
     states = sorted(contents.messages[topics.PLANT_STATE], key=lambda m: m.sequence)
     commands = {m.sequence: m for m in contents.messages.get(topics.COMMAND, [])}
     y, dy = record.output()
@@ -143,10 +145,12 @@ def main(argv=None):
     parser.add_argument("bags", nargs="+")
     parser.add_argument("--out", required=True, help="output directory")
     parser.add_argument("--labels", nargs="+", help="one label per bag (default: scenario)")
+    parser.add_argument("--scenario", help="read every bag against this scenario instead of "
+                        "the one it stores (bags of the old layout)")
     args = parser.parse_args(argv)
     try:
-        flights = [load_flight(b) for b in args.bags]
-    except (OSError, ValueError, KeyError) as exc:
+        flights = [load_flight(b, args.scenario) for b in args.bags]
+    except (SwqaError, OSError, ValueError, KeyError) as exc:
         print(f"swqa-report: {exc}", file=sys.stderr)
         return 2
     labels = args.labels or [f["name"] for f in flights]

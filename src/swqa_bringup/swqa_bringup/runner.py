@@ -1,23 +1,27 @@
 """swqa-run: fly a scenario through the ROS graph, record it, print the result.
 
-    swqa-run S2 [--bag NAME] [--realtime] [--set section.key=value ...]
+    swqa-run S2 [--bag NAME] [--realtime] [--set section.key=value ...] [--domain N]
                 [--controller PACKAGE:EXECUTABLE | --controller PATH]
 
-Starts the recorder, reference, controller and plant as separate processes from their
-installed executables (what ``ros2 run`` starts), on a ROS_DOMAIN_ID of this run's own
-with loopback-only discovery; shows the sim time flown; stops the nodes with SIGINT at
-the end; reads the bag back (mcap, no ROS) and prints the metrics. Exit status: 0 on
-success; 1 when a node failed, a message was lost, a topic is missing, or the aircraft
+Resolves the scenario once and hands every node the same resolved parameters file;
+starts the recorder, reference, controller and plant as separate processes from their
+installed executables (what ``ros2 run`` starts), with loopback-only discovery, on a
+ROS_DOMAIN_ID of the run's own (``--domain``, or an explicitly set ROS_DOMAIN_ID, is
+honoured; otherwise a free one is leased, and printed, so you can watch the run live);
+stops the nodes with SIGINT at the end; reads the bag back (mcap, no ROS), checks that
+nothing was lost, and prints the metrics. Exit status: 0 on success; 1 when a node
+failed, a message was lost, a foreign publisher commanded the plant, or the aircraft
 fell; 2 for invalid arguments.
 
 ``--controller`` flies another controller in place of swqa_controller/controller_node
 (swqa_controller:trim_controller, the open-loop baseline, is the template); it gets the
-same parameters, and ControllerStatus, which only our controller publishes, is then not
-recorded.
+same parameters file, and ControllerStatus, which only our controller publishes, is then
+not expected.
 """
 
 import argparse
 import json
+import os
 import re
 import shutil
 import sys
@@ -25,26 +29,23 @@ import time
 from datetime import datetime
 from pathlib import Path
 
+from swqa_bag.bag_reader import read_bag
+from swqa_bringup.bag_flight import flight_record, stored_scenario_text
+from swqa_bringup.run_checks import plant_failures, recorder_failures, tick_topic_failures
+from swqa_core.analysis.metrics import scenario_metrics
+from swqa_core.analysis.summary import format_metrics
+from swqa_core.cli.scenario import ros_params_yaml
+from swqa_core.errors import SwqaError
+from swqa_core.scenario import load_scenario, to_yaml
+from swqa_graph import names
+from swqa_graph.domains import DomainBusy, domain_lease
+from swqa_graph.exit_codes import ExitCode
+from swqa_graph.processes import (NodeProcess, clean_shared_memory, executable,
+                                  resolve_executable, ros_env)
 
-from swqa_bag.bag_reader import flight_record, read_bag
-from swqa_core.errors import ParameterError
-from swqa_core.metrics import flight_metrics
-from swqa_core.scenario import load_scenario, parse_overrides
-from swqa_core.summary import format_metrics
-from swqa_graph import topics
-from swqa_graph.processes import (NodeProcess, clean_shared_memory, domain_lease,
-                                  executable, resolve_executable, ros_env)
+__all__ = ["main", "run_scenario", "RunResult", "explicit_domain"]
 
-__all__ = ["main", "run_scenario", "parse_overrides", "ros_parameter_args"]
-
-
-def ros_parameter_args(overrides):
-    """``-p section.key:=value`` arguments of a {section: {key: value}} mapping."""
-    args = []
-    for section, values in overrides.items():
-        for key, value in values.items():
-            args += ["-p", f"{section}.{key}:={json.dumps(value)}"]
-    return args
+_POLL = 0.05       # [s] how often the runner looks at its nodes
 
 
 def _last_line(text, tag):
@@ -55,115 +56,132 @@ def _last_line(text, tag):
 
 
 class RunResult:
-    def __init__(self):
+    def __init__(self, bag):
+        self.bag = Path(bag)
         self.failures = []
         self.metrics = None
         self.counts = {}
         self.plant = None
         self.recorder = None
-        self.bag = None
         self.exit_codes = {}
+        self.domain = None
 
 
-def run_scenario(scenario_name, bag_dir, overrides=None, realtime=False, timeout=300.0,
-                 progress=None, log_dir=None, stop_grace=10.0, controller=None):
-    """Fly ``scenario_name`` through the graph into ``bag_dir``; return a RunResult.
+def explicit_domain(value=None):
+    """The domain the user chose (``--domain``, else a set ROS_DOMAIN_ID), or None."""
+    if value is not None:
+        return value
+    env = os.environ.get("ROS_DOMAIN_ID", "").strip()
+    return int(env) if env else None
+
+
+def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None,
+                 log_dir=None, stop_grace=10.0, controller=None, domain=None, say=print):
+    """Fly the resolved ``scenario`` through the graph into ``bag_dir``; a RunResult.
 
     ``controller``: None for swqa_controller/controller_node, else the path of another
-    controller executable (see resolve_executable)."""
-    overrides = overrides or {}
-    scenario = load_scenario(scenario_name, overrides)
-    result = RunResult()
-    result.bag = Path(bag_dir)
+    controller executable (see resolve_executable). ``domain``: a ROS_DOMAIN_ID to use
+    (None: lease a free one). ``say``: where the start-up lines go.
+    """
+    result = RunResult(bag_dir)
     log_dir = Path(log_dir or result.bag.parent / f".{result.bag.name}_logs")
     if log_dir.exists():
         shutil.rmtree(log_dir)
-    common = ["-p", f"scenario:={scenario_name}", *ros_parameter_args(overrides)]
-    recorded = [t for t in topics.GRAPH_TOPICS if controller is None or t != topics.STATUS]
+    log_dir.mkdir(parents=True)
+    params = log_dir / "scenario_params.yaml"
+    params.write_text(ros_params_yaml(scenario))
+    common = ["--params-file", str(params)]
+    ours = controller is None
+    recorded = [t for t in names.GRAPH_TOPICS if ours or t != names.STATUS]
     controller = controller or executable("swqa_controller", "controller_node")
-    with domain_lease() as domain:
-        env = ros_env(domain)
+    with domain_lease(domain, report=say) as leased:
+        result.domain = leased
+        say(f"swqa-run: ROS_DOMAIN_ID={leased} (watch it live with this ROS_DOMAIN_ID and "
+            f"ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST)")
+        env = ros_env(leased)
         recorder = NodeProcess("recorder", "swqa_bag", "recorder", [
-            "-p", f"bag:={result.bag}", "-p", f"scenario:={scenario_name}",
-            "-p", f"topics:={json.dumps(recorded)}",
-            "-p", f"scenario_overrides:={json.dumps(json.dumps(overrides))}"], env, log_dir)
+            "-p", f"bag:={result.bag}", "-p", f"topics:={json.dumps(recorded)}"], env, log_dir)
         others = [
             NodeProcess("reference", "swqa_reference", "reference_node",
                         common + ["-p", "use_sim_time:=true"], env, log_dir),
-            NodeProcess("controller", None, str(controller),
-                        common + ["-p", "use_sim_time:=true"], env, log_dir),
+            NodeProcess("controller", None, str(controller), common, env, log_dir),
         ]
         plant = NodeProcess("plant", "swqa_plant", "plant_node", common + [
             "-p", f"mode:={'realtime' if realtime else 'lock_step'}",
-            "-p", "expected_state_subscribers:=2", "-p", "wait_for_recorder:=true"],
-            env, log_dir)
+            "-p", "expected_state_subscribers:=1", "-p", "expected_measured_subscribers:=2",
+            "-p", "wait_for_recorder:=true"], env, log_dir)
         nodes = [recorder, *others, plant]
-        started = time.monotonic()
-        shown = -1.0
-        try:
-            while plant.poll() is None:
-                if time.monotonic() - started > timeout:
-                    result.failures.append(f"timeout: the plant did not finish in {timeout:g} s")
-                    break
-                for node in nodes[:-1]:
-                    if node.poll() is not None and node.label not in result.exit_codes:
-                        result.exit_codes[node.label] = node.poll()
-                        result.failures.append(f"{node.label} exited early with code "
-                                               f"{node.poll()}:\n{node.output()[-2000:]}")
-                if result.failures:
-                    break
-                match = re.findall(r"SWQA_PROGRESS ([0-9.]+) ([0-9.]+)", plant.output()[-400:])
-                if match and progress is not None and float(match[-1][0]) != shown:
-                    shown = float(match[-1][0])
-                    progress(shown, float(match[-1][1]))
-                time.sleep(0.1)
-        finally:
-            killed = False
-            for node in [plant, *others, recorder]:
-                code = node.stop(stop_grace)
-                killed |= code == -9
-                result.exit_codes.setdefault(node.label, code)
-            if killed:
-                clean_shared_memory()
+        _supervise(result, nodes, plant, timeout, progress)
+        killed = False
+        for node in [plant, *others, recorder]:
+            code = node.stop(stop_grace)
+            killed |= code == -9
+            result.exit_codes.setdefault(node.label, code)
+        if killed:
+            clean_shared_memory()
     for node in nodes:
-        if result.exit_codes[node.label] not in (0,):
-            msg = f"{node.label} exited with code {result.exit_codes[node.label]}"
-            if not any(f.startswith(node.label) for f in result.failures):
-                result.failures.append(msg + ":\n" + node.output()[-2000:])
+        code = result.exit_codes[node.label]
+        if code != ExitCode.OK and not any(f.startswith(node.label) for f in result.failures):
+            result.failures.append(f"{node.label} exited with code {code}:\n"
+                                   + node.output()[-2000:])
     result.plant = _last_line(plant.output(), "SWQA_PLANT_SUMMARY")
     result.recorder = _last_line(recorder.output(), "SWQA_RECORDER_REPORT")
     if result.recorder is None:
         result.failures.append("the recorder gave no report")
         return result
-    if result.recorder["lost"]:
-        result.failures.append(f"{result.recorder['lost']} plant states lost by the recorder")
-    if result.recorder["missing"]:
-        result.failures.append(f"topics never seen: {', '.join(result.recorder['missing'])}")
+    result.failures += plant_failures(result.plant)
     contents = read_bag(result.bag)
     result.counts = {t: contents.count(t) for t in contents.messages}
+    result.failures += recorder_failures(result.recorder, to_yaml(scenario),
+                                         stored_scenario_text(contents))
+    sim = scenario.simulation
+    result.failures += tick_topic_failures(
+        contents, [t for t in names.TICK_TOPICS if t in recorded], sim.control_steps,
+        sim.control_rate)
     try:
-        record = flight_record(contents, scenario.limits)
+        record = flight_record(contents, scenario.actuators)
     except ValueError as exc:
         result.failures.append(str(exc))
         return result
-    result.metrics = flight_metrics(record, scenario.model(), scenario.path.t_N,
-                                    scenario.no_fall)
+    result.metrics = scenario_metrics(record, scenario)
     if not result.metrics["no_fall"]:
         result.failures.append("the aircraft fell (no-fall criterion violated)")
-    if result.plant and result.plant.get("rejected"):
-        result.failures.append(f"the plant rejected {result.plant['rejected']} commands")
     return result
 
 
-def summary_lines(scenario_name, result):
-    lines = [f"== {scenario_name} through the ROS graph: bag {result.bag}"]
+def _supervise(result, nodes, plant, timeout, progress):
+    """Wait for the plant to finish; stop early when another node dies or on timeout."""
+    started = time.monotonic()
+    shown = -1.0
+    while plant.poll() is None:
+        if time.monotonic() - started > timeout:
+            result.failures.append(f"timeout: the plant did not finish in {timeout:g} s")
+            return
+        for node in nodes[:-1]:
+            if node.poll() is not None and node.label not in result.exit_codes:
+                result.exit_codes[node.label] = node.poll()
+                result.failures.append(f"{node.label} exited early with code "
+                                       f"{node.poll()}:\n{node.output()[-2000:]}")
+        if result.failures:
+            return
+        match = re.findall(r"SWQA_PROGRESS ([0-9.]+) ([0-9.]+)", plant.output()[-400:])
+        if match and progress is not None and float(match[-1][0]) != shown:
+            shown = float(match[-1][0])
+            progress(shown, float(match[-1][1]))
+        time.sleep(_POLL)
+
+
+def summary_lines(scenario, result):
+    lines = [f"== {scenario.name} through the ROS graph (ROS_DOMAIN_ID {result.domain}): "
+             f"bag {result.bag}"]
     if result.metrics:
-        lines += format_metrics(result.metrics, scenario_name)
+        lines += format_metrics(result.metrics, scenario)
     if result.plant:
         p = result.plant
         lines.append(f"{'wall time':34s} {p['wall_time']:12.3f} s (sim {p['sim_time']:g} s, "
                      f"real-time factor {p['realtime_factor']:.2f})")
-        lines.append(f"{'late / rejected commands':34s} {p['late']:>12d} / {p['rejected']}")
+        lines.append(f"{'late / rejected / foreign commands':34s} {p['late']:>12d} / "
+                     f"{p['rejected']} / {p['foreign']}")
         if "period_p50" in p:
             lines.append(f"{'control period p50 / p99':34s} {p['period_p50'] * 1e3:12.3f} / "
                          f"{p['period_p99'] * 1e3:.3f} ms")
@@ -172,7 +190,6 @@ def summary_lines(scenario_name, result):
         for topic, c in result.recorder["topics"].items():
             lines.append(f"  {topic:34s} {c['received']:6d} / {c['written']:6d} / "
                          f"{result.counts.get(topic, 0):6d}")
-        lines.append(f"  lost plant states: {result.recorder['lost']}")
     return lines
 
 
@@ -182,8 +199,10 @@ def main(argv=None):
     parser.add_argument("--bag", help="bag name under --bags-dir (default <scenario>_<time>)")
     parser.add_argument("--bags-dir", default="bags", help="where bags go (default: bags)")
     parser.add_argument("--realtime", action="store_true", help="pace the plant by the wall clock")
-    parser.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE",
-                        help="override a scenario parameter (repeatable)")
+    parser.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
+                        help="override a scenario key (repeatable; swqa-scenario keys)")
+    parser.add_argument("--domain", type=int, help="ROS_DOMAIN_ID to fly on (default: a "
+                        "free one, or ROS_DOMAIN_ID when set)")
     parser.add_argument("--overwrite", action="store_true", help="replace an existing bag")
     parser.add_argument("--timeout", type=float, default=300.0, help="[s] give up after")
     parser.add_argument("--json", help="also write the summary as JSON to this path")
@@ -191,18 +210,18 @@ def main(argv=None):
                         help="fly this controller instead of swqa_controller:controller_node")
     args = parser.parse_args(argv)
     try:
-        overrides = parse_overrides(args.set)
-        load_scenario(args.scenario, overrides)
+        scenario = load_scenario(args.scenario, sets=args.set)
         controller = resolve_executable(args.controller) if args.controller else None
-    except (ParameterError, FileNotFoundError) as exc:
+        domain = explicit_domain(args.domain)
+    except (SwqaError, FileNotFoundError, ValueError) as exc:
         print(f"swqa-run: {exc}", file=sys.stderr)
-        return 2
+        return ExitCode.BAD_INPUT
     name = args.bag or f"{Path(args.scenario).stem}_{datetime.now():%Y%m%d_%H%M%S}"
     bag_dir = Path(args.bags_dir) / name
     if bag_dir.exists():
         if not args.overwrite:
             print(f"swqa-run: {bag_dir} exists (use --overwrite)", file=sys.stderr)
-            return 2
+            return ExitCode.BAD_INPUT
         shutil.rmtree(bag_dir)
 
     tty = sys.stdout.isatty()
@@ -210,28 +229,33 @@ def main(argv=None):
 
     def progress(t, total):
         if tty:
-            print(f"\r  flying {args.scenario}: t = {t:5.2f} / {total:g} s", end="", flush=True)
+            print(f"\r  flying {scenario.name}: t = {t:5.2f} / {total:g} s", end="", flush=True)
         elif t - last["t"] >= 1.0 or t >= total:
             last["t"] = t
-            print(f"  flying {args.scenario}: t = {t:5.2f} / {total:g} s", flush=True)
+            print(f"  flying {scenario.name}: t = {t:5.2f} / {total:g} s", flush=True)
 
-    print(f"swqa-run: {args.scenario} in {'real time' if args.realtime else 'lock-step'} "
+    print(f"swqa-run: {scenario.name} in {'real time' if args.realtime else 'lock-step'} "
           f"-> {bag_dir}" + (f", controller {controller}" if controller else ""), flush=True)
-    result = run_scenario(args.scenario, bag_dir, overrides, args.realtime, args.timeout,
-                          progress, controller=controller)
+    try:
+        result = run_scenario(scenario, bag_dir, args.realtime, args.timeout, progress,
+                              controller=controller, domain=domain,
+                              say=lambda text: print(text, flush=True))
+    except DomainBusy as exc:
+        print(f"swqa-run: {exc}", file=sys.stderr)
+        return ExitCode.BAD_INPUT
     if tty:
         print()
-    print("\n".join(summary_lines(Path(args.scenario).stem, result)))
+    print("\n".join(summary_lines(scenario, result)))
     if args.json:
         Path(args.json).write_text(json.dumps({
-            "scenario": args.scenario, "bag": str(bag_dir), "metrics": result.metrics,
-            "plant": result.plant, "recorder": result.recorder, "counts": result.counts,
-            "failures": result.failures}, indent=2))
+            "scenario": scenario.name, "bag": str(bag_dir), "domain": result.domain,
+            "metrics": result.metrics, "plant": result.plant, "recorder": result.recorder,
+            "counts": result.counts, "failures": result.failures}, indent=2))
     if result.failures:
         print("FAILED: " + "\n        ".join(result.failures), file=sys.stderr)
-        return 1
+        return ExitCode.FAILED
     print("OK")
-    return 0
+    return ExitCode.OK
 
 
 if __name__ == "__main__":

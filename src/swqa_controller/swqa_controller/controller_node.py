@@ -1,35 +1,36 @@
 """controller_node: LQ state feedback plus Beard-Jones filter, one step per control tick.
 
-At start-up the node designs the gains from its parameters (swqa_core.design_controller)
-and refuses to start (exit 2, naming k) when the stability condition (IV.4) fails. It
-then steps the swqa_core ControlLaw once for each tick n, when it holds both the
-PlantState and the ReferenceState of tick n, and publishes the ControlCommand answering
-that state and a ControllerStatus. The tick spacing is the scenario's control rate: a
-state off that grid, or non-finite, is rejected (counted, logged, not answered).
+At start-up the node designs the gains from its scenario (on the design model,
+``design.aircraft``) and refuses to start (exit 2, naming k) when the stability condition
+(IV.4) fails. It then steps the swqa_core ControlLaw once for each tick n, when it holds
+both the MeasuredState and the ReferenceState of tick n, and publishes the ControlCommand
+answering that state and a ControllerStatus. The tick spacing is the scenario's control
+rate: a state off that grid, or non-finite, is rejected (counted, logged, not answered).
+It keeps no ROS time: every time it uses comes in the messages.
 """
 
 import math
 import time
 
 from rclpy.node import Node
-from swqa_msgs.msg import ControlCommand, ControllerStatus, PlantState, ReferenceState
+from swqa_msgs.msg import ControlCommand, ControllerStatus, MeasuredState, ReferenceState
 
 from swqa_graph import topics
-from swqa_graph.conversions import (command_cdr, decode_or_reject, decode_plant_state,
+from swqa_graph.conversions import (command_cdr, decode_measured_state, decode_or_reject,
                                     decode_reference, msg_to_reference, msg_to_state,
                                     status_cdr)
-from swqa_graph.parameters import declare, declare_scenario, freeze_parameters
+from swqa_graph.parameters import declare, declare_scenario, reject_undeclared
+from swqa_graph.scenario_topic import announce_scenario
 from swqa_graph.spin import main_wrapper
 
 
 class ControllerNode(Node):
     def __init__(self):
         super().__init__("swqa_controller")
-        self.scenario = declare_scenario(
-            self, ("aircraft", "path", "design", "filter", "simulation"))
+        self.scenario = declare_scenario(self)
         enforce = declare(self, "enforce_stability", True,
                           "refuse to start when the stability condition (IV.4) fails")
-        freeze_parameters(self)
+        reject_undeclared(self)
         sc = self.scenario
         self.sim = sc.simulation
         self.design = sc.controller_design(enforce=bool(enforce))
@@ -41,10 +42,11 @@ class ControllerNode(Node):
         self.command_pub = self.create_publisher(ControlCommand, topics.COMMAND, topics.DATA_QOS)
         self.status_pub = self.create_publisher(ControllerStatus, topics.STATUS, topics.DATA_QOS)
         # Raw subscriptions: the messages are decoded by swqa_graph.cdr (see conversions).
-        self.create_subscription(PlantState, topics.PLANT_STATE, self.on_state,
+        self.create_subscription(MeasuredState, topics.MEASURED_STATE, self.on_state,
                                  topics.DATA_QOS, raw=True)
         self.create_subscription(ReferenceState, topics.REFERENCE, self.on_reference,
                                  topics.DATA_QOS, raw=True)
+        announce_scenario(self, sc)
         m = self.design.margins
         self.get_logger().info(
             f"scenario {sc.name}: A-bar {sc.design.abar}, check model {self.design.check_model},"
@@ -57,19 +59,19 @@ class ControllerNode(Node):
         self.get_logger().warning(f"rejected: {reason}; {self.rejected} so far")
 
     def on_state(self, data):
-        msg = decode_or_reject(decode_plant_state, data, self._reject, "plant state")
+        msg = decode_or_reject(decode_measured_state, data, self._reject, "measured state")
         if msg is None:
             return
         values = msg_to_state(msg) + (msg.t,)
         if not all(math.isfinite(v) for v in values):
-            self._reject(f"plant state {msg.sequence} is not finite")
+            self._reject(f"measured state {msg.sequence} is not finite")
             return
         if abs(msg.t - self.sim.tick_time(msg.sequence)) > 1e-9:
-            self._reject(f"plant state {msg.sequence} at t={msg.t} is off the "
+            self._reject(f"measured state {msg.sequence} at t={msg.t} is off the "
                          f"{self.sim.control_rate:g} Hz grid")
             return
         if msg.sequence < self.next_tick:
-            self._reject(f"plant state {msg.sequence} was already answered")
+            self._reject(f"measured state {msg.sequence} was already answered")
             return
         self.states[msg.sequence] = msg
         self._try_step()

@@ -1,25 +1,28 @@
 """trim_controller: the open-loop baseline, and the smallest controller the plant accepts.
 
-It answers every PlantState n with the reference trim of tick n (F-bar, Tq-bar of
+It answers every MeasuredState n with the reference trim of tick n (F-bar, Tq-bar of
 (II.7)-(II.10)) and no feedback: u = 0 in (IV.1). Without feedback the SWQA does not
 follow the path (in S1 it pitches over and falls), which is the point of a baseline.
 
 It is also the template for swapping in a controller of your own (``swqa-run S1
 --controller my_pkg:my_controller``); the protocol with the plant is:
 
-- subscribe ``/swqa/plant/state`` (PlantState) and ``/swqa/reference`` (ReferenceState,
+- subscribe ``/swqa/plant/measured_state`` (MeasuredState: what the sensors report) and
+  ``/swqa/reference`` (ReferenceState,
   published ahead of the sim clock, so the reference of tick n is there before the state);
 - publish one ``/swqa/controller/command`` (ControlCommand) per state, with
   ``sequence`` = the state's ``sequence``; in lock-step the plant waits for it and
   rejects (and counts) any other sequence or a non-finite value;
-- QoS: swqa_graph.topics.DATA_QOS (reliable, transient local, depth 1000).
+- QoS: swqa_graph.topics.DATA_QOS (reliable, transient local, depth 1000);
+- be the only publisher of the command topic: the plant takes commands from the one
+  publisher it matched at the start and ignores (and counts) any other.
 
 It uses ordinary rclpy messages, as any node may: only the graph's own nodes take the
 byte-level shortcut of swqa_graph.cdr.
 """
 
 from rclpy.node import Node
-from swqa_msgs.msg import ControlCommand, PlantState, ReferenceState
+from swqa_msgs.msg import ControlCommand, MeasuredState, ReferenceState
 
 from swqa_graph import topics
 from swqa_graph.spin import main_wrapper
@@ -28,10 +31,10 @@ from swqa_graph.spin import main_wrapper
 class TrimController(Node):
     def __init__(self):
         super().__init__("swqa_trim_controller")
-        self.states = {}        # sequence -> PlantState waiting for its reference
+        self.states = {}        # sequence -> MeasuredState waiting for its reference
         self.references = {}    # sequence -> ReferenceState waiting for its state
         self.pub = self.create_publisher(ControlCommand, topics.COMMAND, topics.DATA_QOS)
-        self.create_subscription(PlantState, topics.PLANT_STATE, self.on_state, topics.DATA_QOS)
+        self.create_subscription(MeasuredState, topics.MEASURED_STATE, self.on_state, topics.DATA_QOS)
         self.create_subscription(ReferenceState, topics.REFERENCE, self.on_reference,
                                  topics.DATA_QOS)
         self.get_logger().info("open loop: trim of the reference only, no feedback")

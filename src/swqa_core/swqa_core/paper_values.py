@@ -3,7 +3,8 @@ the ``printed`` gain source, which designs on the printed (V.2) as the paper did
 
 import numpy as np
 
-__all__ = ["ABAR_V2", "F_V4", "EIG_V5", "TABLE_I", "TABLE_II", "BJ_GAINS", "BJ_POLES"]
+__all__ = ["ABAR_V2", "F_V4", "EIG_V5", "TABLE_I", "TABLE_II", "BJ_GAINS", "BJ_POLES",
+           "PAPER_SCENARIOS"]
 
 # (V.2): A-bar = A_q10 of the paper's model.
 ABAR_V2 = np.array([
@@ -35,3 +36,12 @@ TABLE_II = {"S1": {"iae_y": 0.03144, "iae_dy": 0.0432},
 BJ_GAINS = {"k11": 8.5, "k12": 18.06, "k21": 77.14, "k22": 1852.0, "k23": 14052.0,
             "k24": 33182.0}
 BJ_POLES = {"rho_x": 4.25, "rho_z": 5.51, "r": 6.0}
+
+# The paper's two flights, as the keys they change from the schema defaults (the
+# defaults are the paper's aircraft, path, design and rates). Table II applies to a flight
+# only when its resolved scenario is one of these (analysis.summary.paper_scenario).
+PAPER_SCENARIOS = {
+    "S1": {},
+    "S2": {"filter.enabled": True, "disturbance.type": "paper",
+           "disturbance.amplitude": (1.5, 0.5)},
+}

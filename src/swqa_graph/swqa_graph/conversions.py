@@ -8,27 +8,28 @@ step. A decoded message is a Record with the message's top-level field names, so
 ``*_to_msg`` functions build the rclpy messages of the same values, for tests and tools.
 """
 
-import math
-
 from builtin_interfaces.msg import Time
-from swqa_msgs.msg import ControlCommand, ControllerStatus, PlantState, ReferenceState
+from swqa_msgs.msg import (ControlCommand, ControllerStatus, MeasuredState, PlantState,
+                           ReferenceState)
 
-from swqa_core.reference import ReferenceSample
+from swqa_core.design.reference import MESSAGE_FIELDS, ReferenceSample
 from swqa_graph.cdr import CdrCodec, MalformedMessage
 
 __all__ = ["stamp", "reference_to_msg", "msg_to_reference", "plant_state_to_msg",
-           "msg_to_state", "command_to_msg", "status_to_msg", "command_is_finite",
-           "reference_cdr", "plant_state_cdr", "command_cdr", "status_cdr",
-           "decode_reference", "decode_plant_state", "decode_command", "decode_or_reject",
-           "MalformedMessage"]
+           "measured_state_to_msg", "msg_to_state", "reference_cdr", "plant_state_cdr",
+           "measured_state_cdr", "command_cdr", "status_cdr", "decode_reference",
+           "decode_plant_state", "decode_measured_state", "decode_command",
+           "decode_or_reject", "MalformedMessage"]
 
 REFERENCE_CODEC = CdrCodec(ReferenceState)
 PLANT_STATE_CODEC = CdrCodec(PlantState)
+MEASURED_STATE_CODEC = CdrCodec(MeasuredState)
 COMMAND_CODEC = CdrCodec(ControlCommand)
 STATUS_CODEC = CdrCodec(ControllerStatus)
 
 decode_reference = REFERENCE_CODEC.decode
 decode_plant_state = PLANT_STATE_CODEC.decode
+decode_measured_state = MEASURED_STATE_CODEC.decode
 decode_command = COMMAND_CODEC.decode
 
 
@@ -39,18 +40,6 @@ def decode_or_reject(decode, data, reject, what):
     except MalformedMessage as exc:
         reject(f"malformed {what} ({exc})")
         return None
-
-# ReferenceSample attribute -> ReferenceState field.
-_REF_FIELDS = {
-    "t": "t", "speed": "speed", "gamma": "flight_path_angle", "speed_rate": "speed_rate",
-    "gamma_rate": "flight_path_rate", "gamma_accel": "flight_path_accel", "X": "x",
-    "Z": "z", "X_dot": "x_dot", "Z_dot": "z_dot", "X_ddot": "x_ddot", "Z_ddot": "z_ddot",
-    "theta": "pitch", "theta_rate": "pitch_rate", "theta_accel": "pitch_accel",
-    "alpha": "angle_of_attack", "thrust": "thrust", "moment": "pitch_moment",
-    "lift": "lift", "drag": "drag", "aero_moment": "aero_moment", "interval": "interval",
-    "frame_angle": "frame_angle",
-}
-
 
 def _stamp_ns(t):
     ns = int(round(t * 1e9))
@@ -71,7 +60,7 @@ def _header(t, frame_id):
 
 def reference_record(ref, sequence):
     """The ReferenceState Record of a swqa_core ReferenceSample at tick ``sequence``."""
-    fields = {fld: getattr(ref, attr) for attr, fld in _REF_FIELDS.items()}
+    fields = {fld: getattr(ref, attr) for attr, fld in MESSAGE_FIELDS.items()}
     return REFERENCE_CODEC.Record(**_header(ref.t, "earth"), sequence=sequence, **fields)
 
 
@@ -85,7 +74,7 @@ def reference_to_msg(ref, sequence):
 
 def msg_to_reference(msg):
     """The ReferenceSample of a ReferenceState (message or Record)."""
-    return ReferenceSample(**{attr: getattr(msg, fld) for attr, fld in _REF_FIELDS.items()})
+    return ReferenceSample(**{attr: getattr(msg, fld) for attr, fld in MESSAGE_FIELDS.items()})
 
 
 def plant_state_record(sequence, t, state, air, applied, disturbance, health):
@@ -99,7 +88,8 @@ def plant_state_record(sequence, t, state, air, applied, disturbance, health):
         flight_path_angle=air.flight_path, angle_of_attack=air.alpha, lift=air.lift,
         drag=air.drag, aero_moment=air.moment, thrust=applied[0], pitch_moment=applied[1],
         disturbance_x=disturbance[0], disturbance_z=disturbance[1],
-        commands_rejected=health["rejected"], commands_late=health["late"],
+        commands_rejected=health["rejected"], commands_foreign=health["foreign"],
+        commands_late=health["late"],
         command_stale=health["stale"], actuator_limited=health["limited"])
 
 
@@ -111,8 +101,26 @@ def plant_state_to_msg(*args):
     return PLANT_STATE_CODEC.to_msg(plant_state_record(*args))
 
 
+def measured_state_record(sequence, t, state, sample_sequence):
+    """MeasuredState Record of tick ``sequence``: ``state`` as the sensors report it, a
+    measurement of the true state of tick ``sample_sequence``."""
+    x, z, x_dot, z_dot, pitch, pitch_rate = (float(v) for v in state)
+    return MEASURED_STATE_CODEC.Record(
+        **_header(t, "earth"), sequence=sequence, t=t, sample_sequence=sample_sequence,
+        x=x, z=z, x_dot=x_dot, z_dot=z_dot, pitch=pitch, pitch_rate=pitch_rate)
+
+
+def measured_state_cdr(*args):
+    return MEASURED_STATE_CODEC.encode(measured_state_record(*args))
+
+
+def measured_state_to_msg(*args):
+    return MEASURED_STATE_CODEC.to_msg(measured_state_record(*args))
+
+
 def msg_to_state(msg):
-    """The plant state tuple (X, Z, dX/dt, dZ/dt, Theta, dTheta/dt) of a PlantState."""
+    """The state tuple (X, Z, dX/dt, dZ/dt, Theta, dTheta/dt) of a PlantState or a
+    MeasuredState (message or Record)."""
     return (msg.x, msg.z, msg.x_dot, msg.z_dot, msg.pitch, msg.pitch_rate)
 
 
@@ -130,10 +138,6 @@ def command_cdr(out, sequence, t):
     return COMMAND_CODEC.encode(command_record(out, sequence, t))
 
 
-def command_to_msg(out, sequence, t):
-    return COMMAND_CODEC.to_msg(command_record(out, sequence, t))
-
-
 def status_record(out, sequence, t, margin, compute_time):
     return STATUS_CODEC.Record(
         **_header(t, ""), sequence=sequence,
@@ -144,11 +148,3 @@ def status_record(out, sequence, t, margin, compute_time):
 
 def status_cdr(*args):
     return STATUS_CODEC.encode(status_record(*args))
-
-
-def status_to_msg(*args):
-    return STATUS_CODEC.to_msg(status_record(*args))
-
-
-def command_is_finite(msg):
-    return math.isfinite(msg.thrust) and math.isfinite(msg.pitch_moment)

@@ -1,44 +1,19 @@
 """Start and stop the graph's node processes (ROS-free: no rclpy import).
 
 Every process gets ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` and a ROS_DOMAIN_ID of its
-run's own, taken with an exclusive lock file so that parallel runs on one machine never
-share a domain. Executables are found the way ``ros2 run`` finds them:
+run's own (swqa_graph.domains). Executables are found the way ``ros2 run`` finds them:
 ``get_package_prefix(pkg)/lib/pkg/exe``.
 """
 
-import fcntl
 import os
 import signal
 import subprocess
-from contextlib import contextmanager
 from pathlib import Path
 
-__all__ = ["domain_lease", "ros_env", "executable", "NodeProcess", "clean_shared_memory"]
+from swqa_graph.domains import domain_lease  # noqa: F401  (re-exported for the tools)
 
-_LOCK_DIR = Path(os.environ.get("SWQA_DOMAIN_LOCK_DIR", "/tmp/swqa_sil_domains"))
-_DOMAINS = range(11, 101)
-
-
-@contextmanager
-def domain_lease():
-    """Yield a ROS_DOMAIN_ID no other live run holds; released on exit."""
-    _LOCK_DIR.mkdir(parents=True, exist_ok=True)
-    start = os.getpid() % len(_DOMAINS)
-    for i in range(len(_DOMAINS)):
-        domain = _DOMAINS[(start + i) % len(_DOMAINS)]
-        handle = open(_LOCK_DIR / f"domain_{domain}.lock", "w")
-        try:
-            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            handle.close()
-            continue
-        try:
-            yield domain
-        finally:
-            fcntl.flock(handle, fcntl.LOCK_UN)
-            handle.close()
-        return
-    raise RuntimeError(f"no free ROS_DOMAIN_ID in {_DOMAINS.start}..{_DOMAINS.stop - 1}")
+__all__ = ["domain_lease", "ros_env", "executable", "resolve_executable", "NodeProcess",
+           "clean_shared_memory"]
 
 
 def ros_env(domain, base=None):
@@ -57,7 +32,7 @@ def ros_env(domain, base=None):
 def project_dds_profile():
     """Path of the project's Fast DDS profile file config/fastdds.xml, or None."""
     try:
-        from swqa_core.config_paths import config_dir
+        from swqa_core.scenario.config_paths import config_dir
         path = config_dir() / "fastdds.xml"
     except FileNotFoundError:
         return None
@@ -98,10 +73,6 @@ class NodeProcess:
         self._log = open(self.log_path, "w")
         self.proc = subprocess.Popen(self.cmd, env=env, stdout=self._log,
                                      stderr=subprocess.STDOUT, start_new_session=True)
-
-    @property
-    def pid(self):
-        return self.proc.pid
 
     def poll(self):
         return self.proc.poll()

@@ -14,6 +14,7 @@ from rclpy.experimental import EventsExecutor
 from rclpy.signals import SignalHandlerOptions
 
 from swqa_core.errors import SwqaError
+from swqa_graph.exit_codes import ExitCode
 from swqa_graph.processes import project_dds_profile
 
 __all__ = ["run_node", "spin_until_finished", "main_wrapper", "use_project_dds_profile"]
@@ -55,7 +56,7 @@ def run_node(factory, args=None, name="node", body=spin_until_finished,
         code = body(node, executor) or 0
     except SwqaError as exc:
         print(f"[{name}] error: {exc}", file=sys.stderr, flush=True)
-        code = 2
+        code = ExitCode.BAD_INPUT
     except (KeyboardInterrupt, ExternalShutdownException):
         code = 0
     finally:
@@ -65,10 +66,10 @@ def run_node(factory, args=None, name="node", body=spin_until_finished,
                 close()
             node.destroy_node()
         rclpy.try_shutdown()
-    return code
+    return int(code)
 
 
-def main_wrapper(factory, name):
-    """Entry-point helper: ``sys.exit(run_node(...))``. rclpy's own handlers turn SIGINT
-    and SIGTERM into a context shutdown, which ends the loop cleanly."""
-    sys.exit(run_node(factory, name=name))
+def main_wrapper(factory, name, **options):
+    """Entry-point helper: ``sys.exit(run_node(factory, name=name, **options))``. rclpy's
+    own handlers turn SIGINT and SIGTERM into a context shutdown, which ends the loop."""
+    sys.exit(run_node(factory, name=name, **options))

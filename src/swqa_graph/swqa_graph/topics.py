@@ -1,41 +1,33 @@
-"""Topic names of the SWQA graph and the QoS of each, in one place.
+"""Topic names of the SWQA graph (swqa_graph.names) and the QoS of each, in one place.
 
 Data topics are RELIABLE (lock-step must never lose a message) and TRANSIENT_LOCAL with a
-history of 1000: a subscriber whose match completes a little after the first messages
-(discovery is asynchronous) still receives them, so the start of a run is never missed,
-and a reader may fall 1000 samples (5 s at 200 Hz) behind before it loses any.
-/clock is published RELIABLE, TRANSIENT_LOCAL, depth 1 by the plant; the rclpy time
-source subscribes to it BEST_EFFORT, which is compatible.
+history of ``HISTORY_DEPTH``: a subscriber whose match completes a little after the first
+messages (discovery is asynchronous) still receives them, so the start of a run is never
+missed, and a reader may fall that many samples behind before it loses any.
+/clock is published with the same history, so a reliable recorder keeps every tick (with
+a history of 1 a busy reader could lose samples, which are replaced before it takes
+them); the rclpy time source subscribes to it BEST_EFFORT and volatile, which is
+compatible and gets the latest sample only. The scenario and the recorder's ready signal
+are latched: one sample each, kept for late joiners.
 """
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-__all__ = ["REFERENCE", "PLANT_STATE", "COMMAND", "STATUS", "CLOCK", "RECORDER_READY",
-           "DATA_QOS", "CLOCK_QOS", "LATCHED_QOS", "GRAPH_TOPICS", "describe_qos"]
+from swqa_graph.names import (CLOCK, COMMAND, GRAPH_TOPICS, HISTORY_DEPTH,  # noqa: F401
+                              MEASURED_STATE, PLANT_STATE, RECORDER_READY, REFERENCE,
+                              SCENARIO, STATUS, TICK_TOPICS)
 
-REFERENCE = "/swqa/reference"             # swqa_msgs/msg/ReferenceState
-PLANT_STATE = "/swqa/plant/state"         # swqa_msgs/msg/PlantState
-COMMAND = "/swqa/controller/command"      # swqa_msgs/msg/ControlCommand
-STATUS = "/swqa/controller/status"        # swqa_msgs/msg/ControllerStatus
-CLOCK = "/clock"                          # rosgraph_msgs/msg/Clock
-RECORDER_READY = "/swqa/recorder/ready"   # std_msgs/msg/Bool, latched
+__all__ = ["REFERENCE", "PLANT_STATE", "MEASURED_STATE", "COMMAND", "STATUS", "CLOCK",
+           "SCENARIO", "RECORDER_READY", "DATA_QOS", "CLOCK_QOS", "LATCHED_QOS",
+           "GRAPH_TOPICS", "TICK_TOPICS", "HISTORY_DEPTH", "describe_qos"]
 
-# Every topic of a run and its type, in the order a recorder lists them.
-GRAPH_TOPICS = {
-    REFERENCE: "swqa_msgs/msg/ReferenceState",
-    PLANT_STATE: "swqa_msgs/msg/PlantState",
-    COMMAND: "swqa_msgs/msg/ControlCommand",
-    STATUS: "swqa_msgs/msg/ControllerStatus",
-    CLOCK: "rosgraph_msgs/msg/Clock",
-}
-
-DATA_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+DATA_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=HISTORY_DEPTH,
                       reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
-CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                       reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
-LATCHED_QOS = CLOCK_QOS
+CLOCK_QOS = DATA_QOS
+LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def describe_qos(qos):

@@ -1,6 +1,6 @@
-# State of the simulated SWQA (nonlinear dynamics (II.1)-(II.2)) at one control tick.
-# Published by swqa_plant/plant_node on /swqa/plant/state once per control period;
-# consumed by swqa_controller (which answers it with a ControlCommand) and the recorder.
+# True state of the simulated SWQA (nonlinear dynamics (II.1)-(II.2)) at one control tick.
+# Published by swqa_plant/plant_node on /swqa/plant/state once per control period; consumed
+# by the recorder and analysis (the controller answers MeasuredState, what its sensors see).
 # Earth axes (O X Z): X forward, Z down; pitch from the X axis, nose up positive.
 
 std_msgs/Header header        # stamp: sim time of the state; frame_id: "earth"
@@ -30,7 +30,8 @@ float64 disturbance_x         # [m/s^2] d_x added to d2X/dt2 at t
 float64 disturbance_z         # [m/s^2] d_z added to d2Z/dt2 at t
 
 # Health
-uint64 commands_rejected      # [-] commands refused so far (NaN/Inf or wrong sequence)
+uint64 commands_rejected      # [-] commands refused so far (NaN/Inf, malformed or wrong sequence)
+uint64 commands_foreign       # [-] commands ignored so far: sent by a publisher that is not the controller
 uint64 commands_late          # [-] periods that began without the answering command
 bool command_stale            # true: no valid command for longer than the timeout (failsafe)
 bool actuator_limited         # true: the limits clipped the command of the last period

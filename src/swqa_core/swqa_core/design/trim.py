@@ -11,7 +11,7 @@ Along the path the wind-axes balance of (II.6) is
 
 import math
 
-from .errors import DesignError
+from ..errors import DesignError
 
 __all__ = ["TRIM_METHODS", "solve_trim", "small_angle_alpha"]
 
@@ -21,11 +21,11 @@ TRIM_METHODS = ("small_angle", "exact")
 def small_angle_alpha(model, speed, speed_rate, gamma, gamma_rate):
     """alpha-bar [rad] of (II.8)."""
     p = model.params
-    a = p.aero
+    cl0, cl1, cd0 = p.aero.per_radian()[:3]
     m, g = p.mass, p.gravity
     qs = 0.5 * p.air_density * speed * speed * p.wing_area
-    num = m * g * math.cos(gamma) + m * speed * gamma_rate - qs * a.CL0
-    den = qs * (a.CL1 + a.CD0) + m * g * math.sin(gamma) + m * speed_rate
+    num = m * g * math.cos(gamma) + m * speed * gamma_rate - qs * cl0
+    den = qs * (cl1 + cd0) + m * g * math.sin(gamma) + m * speed_rate
     return num / den
 
 

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import solve_continuous_are
 
-from .errors import DesignError
+from ..errors import DesignError
 
 __all__ = ["LQDesign", "lq_design", "stability_margins", "check_stability"]
 

@@ -16,9 +16,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import expm
 
-from .dynamics import wrap_angle
-from .errors import ParameterError
-from .linear_model import output_matrix
+from ..model.dynamics import wrap_angle
+from ..errors import ParameterError
+from ..design.linear_model import output_matrix
 
 __all__ = ["ControlLaw", "ControlOutput", "incremental_state", "FRAME_SWITCH_POLICIES"]
 

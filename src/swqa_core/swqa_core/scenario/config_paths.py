@@ -19,12 +19,12 @@ def config_dir():
     here = Path(__file__).resolve()
     for parent in here.parents:
         candidate = parent / "config"
-        if (candidate / "aircraft.yaml").is_file():
+        if (candidate / "scenarios" / "S1.yaml").is_file():
             return candidate
         candidate = parent / "share" / "swqa_core" / "config"
-        if (candidate / "aircraft.yaml").is_file():
+        if (candidate / "scenarios" / "S1.yaml").is_file():
             return candidate
-    raise FileNotFoundError("no config/aircraft.yaml found; set SWQA_CONFIG_DIR")
+    raise FileNotFoundError("no config/scenarios/S1.yaml found; set SWQA_CONFIG_DIR")
 
 
 def resolve_scenario_path(name_or_path):

@@ -49,14 +49,13 @@ class LongitudinalModel:
 
     def __init__(self, params):
         self.params = params
-        a = params.aero
         self._m = params.mass
         self._g = params.gravity
         self._iy = params.inertia_y
         self._half_rho_s = 0.5 * params.air_density * params.wing_area  # q S / V^2
         self._c = params.mean_chord
         self._arm = params.static_margin_arm
-        self._coef = (a.CL0, a.CL1, a.CD0, a.CD1, a.CD2, a.CM0, a.CM1)
+        self._coef = params.aero.per_radian()
         self._derivative = self._build_derivative()
 
     # -- aerodynamics -------------------------------------------------------------------

@@ -6,16 +6,15 @@ node publish identical numbers.
 """
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ParameterError
+from ..schema import param
 from .trim import TRIM_METHODS, solve_trim
-from .validation import require_positive
 
 __all__ = ["PathConfig", "ReferenceSample", "ReferencePath", "PITCH_RATE_MODES",
-           "partition_times"]
+           "partition_times", "MESSAGE_FIELDS"]
 
 PITCH_RATE_MODES = ("paper", "exact")
 
@@ -25,55 +24,18 @@ _GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
 
 @dataclass(frozen=True)
 class PathConfig:
-    """Parameters of the take-off path (V.1) and of its trim.
+    """The take-off path (V.1), its partition t_k = t_N (k/N)^e and its trim."""
 
-    t_N [s] transition time; V0, VN [m/s] initial and final speed; N sub-intervals with
-    t_k = t_N (k/N)^partition_exponent; trim ``small_angle`` (II.8) or ``exact`` (II.6);
-    pitch_rate ``paper`` (dTheta/dt := dGamma/dt) or ``exact`` (d(Gamma + alpha)/dt).
-    """
-
-    t_N: float = 5.0
-    V0: float = 1.0
-    VN: float = 15.0
-    N: int = 10
-    partition_exponent: float = 475.0 / 1918.0
-    trim: str = "small_angle"
-    pitch_rate: str = "paper"
-
-    def __post_init__(self):
-        require_positive("path.t_N", self.t_N, None)
-        require_positive("path.V0", self.V0, None)
-        require_positive("path.VN", self.VN, None)
-        require_positive("path.partition_exponent", self.partition_exponent, None)
-        if not isinstance(self.N, int) or isinstance(self.N, bool) or self.N < 1:
-            raise ParameterError(f"path.N must be a positive integer, got {self.N!r}")
-        if self.trim not in TRIM_METHODS:
-            raise ParameterError(f"path.trim {self.trim!r} unknown; valid: {', '.join(TRIM_METHODS)}")
-        if self.pitch_rate not in PITCH_RATE_MODES:
-            raise ParameterError(
-                f"path.pitch_rate {self.pitch_rate!r} unknown; valid: {', '.join(PITCH_RATE_MODES)}")
-
-    @classmethod
-    def from_mapping(cls, data, source=None):
-        """Build from a scenario's ``path:`` section; ``partition_exponent`` may be "a/b"."""
-        data = dict(data or {})
-        known = {f.name for f in fields(cls)}
-        unknown = sorted(set(data) - known)
-        if unknown:
-            raise ParameterError(f"unknown parameter path.{unknown[0]} (in {source}); "
-                                 f"valid: {', '.join(sorted(known))}")
-        exp = data.get("partition_exponent")
-        if isinstance(exp, str) and "/" in exp:
-            num, den = exp.split("/", 1)
-            try:
-                data["partition_exponent"] = float(num) / float(den)
-            except (ValueError, ZeroDivisionError):
-                raise ParameterError(f"path.partition_exponent (in {source}) must be a "
-                                     f"number or 'a/b', got {exp!r}") from None
-        try:
-            return cls(**data)
-        except ParameterError as exc:
-            raise ParameterError(f"{exc} (in {source})") from None
+    t_N: float = param(5.0, "s", "transition time of the path (V.1)", gt=0.0)
+    V0: float = param(1.0, "m/s", "initial reference speed", gt=0.0)
+    VN: float = param(15.0, "m/s", "final reference speed", gt=0.0)
+    N: int = param(10, "-", "number of sub-intervals of the partition t_k", ge=1)
+    partition_exponent: float = param(475.0 / 1918.0, "-",
+                                      "e in t_k = t_N (k/N)^e (paper: 475/1918)", gt=0.0)
+    trim: str = param("small_angle", "", "trim solution: small_angle (II.8) or exact (II.6)",
+                      choices=TRIM_METHODS)
+    pitch_rate: str = param("paper", "", "reference pitch rate: paper (dGamma/dt) or exact "
+                            "(d(Gamma + alpha)/dt)", choices=PITCH_RATE_MODES)
 
 
 def partition_times(config):
@@ -109,6 +71,18 @@ class ReferenceSample:
     aero_moment: float       # [N m] M-bar
     interval: int            # k: t in (t_k, t_k+1]
     frame_angle: float       # [rad] Theta-bar_k = Theta-bar(t_k), the frame of (III.10)
+
+
+# ReferenceSample attribute -> field of swqa_msgs/ReferenceState that carries it.
+MESSAGE_FIELDS = {
+    "t": "t", "speed": "speed", "gamma": "flight_path_angle", "speed_rate": "speed_rate",
+    "gamma_rate": "flight_path_rate", "gamma_accel": "flight_path_accel", "X": "x",
+    "Z": "z", "X_dot": "x_dot", "Z_dot": "z_dot", "X_ddot": "x_ddot", "Z_ddot": "z_ddot",
+    "theta": "pitch", "theta_rate": "pitch_rate", "theta_accel": "pitch_accel",
+    "alpha": "angle_of_attack", "thrust": "thrust", "moment": "pitch_moment",
+    "lift": "lift", "drag": "drag", "aero_moment": "aero_moment", "interval": "interval",
+    "frame_angle": "frame_angle",
+}
 
 
 class ReferencePath:

@@ -1,6 +1,6 @@
 """swqa-reproduce: the paper's printed numbers beside ours, with relative errors.
 
-    python -m swqa_core.reproduce [--json PATH] [--update-doc docs/reproduction.md]
+    swqa-reproduce [--json PATH] [--update-doc docs/reproduction.md]
 
 Every value is computed here; the paper's are only read for comparison
 (swqa_core.paper_values). ``--update-doc`` rewrites the generated blocks of the
@@ -17,13 +17,13 @@ from pathlib import Path
 
 import numpy as np
 
-from .beard_jones import coefficients_from_poles, design_beard_jones
-from .linear_model import input_matrix, model_matrices
-from .lq_design import lq_design, stability_margins
-from .metrics import flight_metrics
-from .paper_values import ABAR_V2, BJ_GAINS, BJ_POLES, EIG_V5, F_V4, TABLE_I, TABLE_II
-from .scenario import load_scenario
-from .simulate import simulate
+from ..design.beard_jones import coefficients_from_poles, design_beard_jones
+from ..design.linear_model import input_matrix, model_matrices
+from ..design.lq_design import lq_design, stability_margins
+from .metrics import scenario_metrics
+from ..paper_values import ABAR_V2, BJ_GAINS, BJ_POLES, EIG_V5, F_V4, TABLE_I, TABLE_II
+from ..scenario import load_scenario
+from ..sim.simulate import simulate
 
 __all__ = ["compute", "main"]
 
@@ -32,16 +32,16 @@ _ENTRIES = [(1, 1), (1, 3), (1, 4), (3, 1), (3, 3), (3, 4), (5, 1), (5, 3), (5, 
 # Variants of a scenario that show the effect of each reading (name, scenario, overrides).
 VARIANTS = [
     ("S1 as the paper (default)", "S1", {}),
-    ("S1, exact trim (II.6)", "S1", {"path": {"trim": "exact"}}),
-    ("S1, exact pitch rate d(G+a)/dt", "S1", {"path": {"pitch_rate": "exact"}}),
-    ("S1, gains on the jacobian model", "S1", {"design": {"abar": "jacobian"}}),
-    ("S1, rho = 1.184 kg/m^3", "S1", {"aircraft_overrides": {"air_density": 1.184}}),
-    ("S1, control at 1 kHz", "S1", {"simulation": {"control_rate": 1000.0}}),
+    ("S1, exact trim (II.6)", "S1", {"path.trim": "exact"}),
+    ("S1, exact pitch rate d(G+a)/dt", "S1", {"path.pitch_rate": "exact"}),
+    ("S1, gains on the jacobian model", "S1", {"design.abar": "jacobian"}),
+    ("S1, rho = 1.184 kg/m^3", "S1", {"aircraft.air_density": 1.184}),
+    ("S1, control at 1 kHz", "S1", {"simulation.control_rate": 1000.0}),
     ("S2 as the paper (default)", "S2", {}),
-    ("S2, printed filter gains", "S2", {"filter": {"gains": "printed"}}),
-    ("S2, filter rotated at frame switches", "S2", {"filter": {"frame_switch": "rotate"}}),
-    ("S2, gains on the jacobian model", "S2", {"design": {"abar": "jacobian"}}),
-    ("S2, sign-flipped (V.6)", "S2", {"disturbance": {"amplitude": [-1.5, -0.5]}}),
+    ("S2, printed filter gains", "S2", {"filter.gains": "printed"}),
+    ("S2, filter rotated at frame switches", "S2", {"filter.frame_switch": "rotate"}),
+    ("S2, gains on the jacobian model", "S2", {"design.abar": "jacobian"}),
+    ("S2, sign-flipped (V.6)", "S2", {"disturbance.amplitude": [-1.5, -0.5]}),
     ("S3 = S2 without the filter", "S3", {}),
 ]
 
@@ -56,24 +56,23 @@ def _sorted_eig(eig):
 
 
 def _fly(name, overrides=None):
-    sc = load_scenario(name, overrides or {})
-    model = sc.model()
-    path = sc.reference_path(model)
+    sc = load_scenario(name, overrides)
+    path = sc.reference_path()
     design = sc.controller_design(path, enforce=False)
-    res = simulate(sc, design, path, model)
-    return flight_metrics(res.record, model, sc.path.t_N, sc.no_fall), design
+    res = simulate(sc, design, path)
+    return scenario_metrics(res.record, sc), design
 
 
 def compute():
     """Every reproduced quantity, as plain Python data (JSON-ready)."""
     s1 = load_scenario("S1")
-    model = s1.model()
+    model = s1.design_model()
     path = s1.reference_path(model)
     b = input_matrix(model.params)
     q0, r = np.diag(s1.design.Q0), np.diag(s1.design.R)
     out = {"partition": [float(t) for t in path.partition]}
     models = {m: model_matrices(path, m) for m in ("paper", "jacobian")}
-    dense = load_scenario("S1", {"aircraft_overrides": {"air_density": 1.184}})
+    dense = load_scenario("S1", {"aircraft.air_density": 1.184})
     dense_path = dense.reference_path()
     out["abar"] = {m: models[m][10].tolist() for m in models}
     out["abar_rho_1_184"] = model_matrices(dense_path, "paper")[10].tolist()

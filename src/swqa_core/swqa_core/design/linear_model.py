@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from .errors import ParameterError
+from ..errors import ParameterError
 
 __all__ = ["DESIGN_MODELS", "input_matrix", "output_matrix", "linearize", "model_matrices"]
 

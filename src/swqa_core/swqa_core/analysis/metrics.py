@@ -17,10 +17,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ParameterError
-from .validation import reject_unknown, require_positive
+from ..schema import param
 
-__all__ = ["NoFallCriterion", "FlightRecord", "flight_metrics", "REF_FIELDS"]
+__all__ = ["NoFallCriterion", "FlightRecord", "flight_metrics", "scenario_metrics", "REF_FIELDS"]
 
 # Reference fields a FlightRecord carries (names of ReferenceSample attributes).
 REF_FIELDS = ("X", "Z", "X_dot", "Z_dot", "Z_ddot", "theta", "theta_rate", "frame_angle",
@@ -29,18 +28,10 @@ REF_FIELDS = ("X", "Z", "X_dot", "Z_dot", "Z_ddot", "theta", "theta_rate", "fram
 
 @dataclass(frozen=True)
 class NoFallCriterion:
-    altitude_tolerance: float = 0.5   # [m]
-    sink_rate_tolerance: float = 0.5  # [m/s]
+    """The ``no_fall`` section: how much altitude loss and sink rate count as a fall."""
 
-    def __post_init__(self):
-        require_positive("no_fall.altitude_tolerance", self.altitude_tolerance)
-        require_positive("no_fall.sink_rate_tolerance", self.sink_rate_tolerance)
-
-    @classmethod
-    def from_mapping(cls, data, source=None):
-        data = dict(data or {})
-        reject_unknown(data, ("altitude_tolerance", "sink_rate_tolerance"), source, "no_fall")
-        return cls(**data)
+    altitude_tolerance: float = param(0.5, "m", "altitude loss that counts as a fall", gt=0.0)
+    sink_rate_tolerance: float = param(0.5, "m/s", "sink rate that counts as a fall", gt=0.0)
 
 
 @dataclass
@@ -118,3 +109,9 @@ def flight_metrics(record, model, t_N, criterion=NoFallCriterion()):
         "duration": float(t[-1] - t[0]),
     }
 
+
+
+def scenario_metrics(record, scenario):
+    """flight_metrics of a flight of ``scenario``: the plant's aircraft (weight, air data),
+    the path's t_N and the scenario's no-fall criterion."""
+    return flight_metrics(record, scenario.model(), scenario.path.t_N, scenario.no_fall)

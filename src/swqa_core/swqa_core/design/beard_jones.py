@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import DesignError
+from ..errors import DesignError
 from .linear_model import output_matrix
 
 __all__ = ["BeardJonesGains", "BeardJonesFilter", "coefficients_from_poles",

@@ -1,6 +1,6 @@
 """swqa-simulate: fly a scenario offline (no ROS) and print its metrics.
 
-    python -m swqa_core.simulate_cli S2 [--set section.key=value ...] [--json PATH]
+    swqa-simulate S2 [--set section.key=value ...] [--json PATH]
 
 The same metrics as ``swqa-run`` prints for the same scenario through the ROS graph.
 """
@@ -10,33 +10,33 @@ import json
 import sys
 import time
 
-from .errors import SwqaError
-from .metrics import flight_metrics
-from .scenario import load_scenario, parse_overrides
-from .simulate import simulate
-from .summary import format_metrics
+from ..analysis.metrics import scenario_metrics
+from ..analysis.summary import format_metrics
+from ..errors import SwqaError
+from ..scenario import load_scenario
+from ..sim.simulate import simulate
 
 __all__ = ["main"]
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="swqa-simulate", description=__doc__.split("\n\n")[0])
-    parser.add_argument("scenario")
-    parser.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE")
+    parser.add_argument("scenario", help="scenario name under config/scenarios/ or YAML path")
+    parser.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
+                        help="override a scenario key (repeatable)")
     parser.add_argument("--json", help="write the metrics to this file")
     args = parser.parse_args(argv)
     try:
-        sc = load_scenario(args.scenario, parse_overrides(args.set))
-        model = sc.model()
+        sc = load_scenario(args.scenario, sets=args.set)
         started = time.perf_counter()
-        result = simulate(sc, model=model)
+        result = simulate(sc)
         elapsed = time.perf_counter() - started
     except (SwqaError, FileNotFoundError) as exc:
         print(f"swqa-simulate: {exc}", file=sys.stderr)
         return 2
-    metrics = flight_metrics(result.record, model, sc.path.t_N, sc.no_fall)
+    metrics = scenario_metrics(result.record, sc)
     print(f"== {sc.name} offline ({elapsed:.3f} s for {sc.simulation.duration:g} s of flight)")
-    print("\n".join(format_metrics(metrics, sc.name)))
+    print("\n".join(format_metrics(metrics, sc)))
     if args.json:
         with open(args.json, "w") as out:
             json.dump(metrics, out, indent=2)

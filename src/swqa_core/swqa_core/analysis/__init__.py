@@ -1,0 +1,1 @@
+"""Analysis: flight metrics, the no-fall criterion, summaries and the reproduction report."""

@@ -1,0 +1,73 @@
+"""Plain-text summary of flight metrics, beside the paper's Table II where it applies."""
+
+from ..paper_values import PAPER_SCENARIOS, TABLE_II
+
+__all__ = ["format_metrics", "paper_scenario"]
+
+# Keys that do not change a flight: its labels and how a fall is judged.
+_NOT_FLOWN = ("name", "description", "no_fall.")
+
+_ROWS = (
+    ("iae_y", "IAE of y = [x^, z^] (V.7)", "m", "{:.5f}"),
+    ("iae_dy", "IAE of dy/dt (V.7)", "m/s", "{:.5f}"),
+    ("iae_y_l1", "  same, |e| = |x^| + |z^|", "m", "{:.5f}"),
+    ("iae_dy_l1", "  same, |e| = |dx^| + |dz^|", "m/s", "{:.5f}"),
+    ("no_fall", "no fall (docs/no-fall.md)", "", "{}"),
+    ("no_fall_altitude_margin", "  altitude margin vs reference", "m", "{:+.4f}"),
+    ("no_fall_climb_rate_margin", "  sink-rate margin", "m/s", "{:+.4f}"),
+    ("no_fall_start_altitude_margin", "  margin over start altitude", "m", "{:+.4f}"),
+    ("vertical_force_margin", "  min (U - U-bar) / (m g)", "-", "{:+.4f}"),
+    ("max_thrust_over_weight", "max thrust / weight", "-", "{:.4f}"),
+    ("min_thrust", "min thrust", "N", "{:.4f}"),
+    ("alpha_min_deg", "alpha min", "deg", "{:.3f}"),
+    ("alpha_max_deg", "alpha max", "deg", "{:.3f}"),
+    ("alpha_min_after_0_5s_deg", "alpha min after 0.5 s", "deg", "{:.3f}"),
+    ("alpha_max_after_0_5s_deg", "alpha max after 0.5 s", "deg", "{:.3f}"),
+    ("final_speed", "final V", "m/s", "{:.4f}"),
+    ("final_gamma_deg", "final Gamma", "deg", "{:.4f}"),
+    ("altitude_change", "altitude change", "m", "{:.4f}"),
+)
+
+
+def _flown(flat):
+    return {k: v for k, v in flat.items() if not k.startswith(_NOT_FLOWN)}
+
+
+def paper_scenario(scenario):
+    """"S1" or "S2" when ``scenario`` flies exactly one of the paper's flights (every key
+    that changes the flight as the paper has it), else None."""
+    from ..scenario import load_scenario
+    flown = _flown(scenario.flat())
+    for name, changes in PAPER_SCENARIOS.items():
+        if _flown(load_scenario({}, overrides=changes).flat()) == flown:
+            return name
+    return None
+
+
+def format_metrics(metrics, scenario=None):
+    """Lines of a metric table; the paper's value and our relative difference beside it
+    only when ``scenario`` is one of the paper's flights (``paper_scenario``)."""
+    paper_name = paper_scenario(scenario) if scenario is not None else None
+    if paper_name is None:
+        lines = [f"{'metric':34s} {'value':>12s}  unit"]
+        for key, label, unit, fmt in _ROWS:
+            if key in metrics:
+                lines.append(f"{label:34s} {_text(metrics[key], fmt):>12s}  {unit}")
+        return lines
+    paper = TABLE_II[paper_name]
+    lines = [f"{'metric':34s} {'ours':>12s} {'paper ' + paper_name:>10s} {'diff':>8s}  unit"]
+    for key, label, unit, fmt in _ROWS:
+        if key not in metrics:
+            continue
+        value = metrics[key]
+        ref = paper.get(key, paper.get(key.removesuffix("_l1")))
+        if ref is not None:
+            diff = f"{(value - ref) / ref:+.1%}"
+            lines.append(f"{label:34s} {_text(value, fmt):>12s} {ref:>10.5f} {diff:>8s}  {unit}")
+        else:
+            lines.append(f"{label:34s} {_text(value, fmt):>12s} {'':>10s} {'':>8s}  {unit}")
+    return lines
+
+
+def _text(value, fmt):
+    return ("yes" if value else "NO") if isinstance(value, bool) else fmt.format(value)

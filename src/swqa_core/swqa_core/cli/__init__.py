@@ -1,0 +1,1 @@
+"""Command-line tools of swqa_core (swqa-simulate, swqa-reproduce, swqa-scenario)."""

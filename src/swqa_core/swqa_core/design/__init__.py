@@ -1,0 +1,1 @@
+"""The controller design: path and trim, incremental models, LQ, Beard-Jones."""

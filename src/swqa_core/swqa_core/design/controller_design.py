@@ -1,0 +1,122 @@
+"""Design of the whole controller from a scenario's ``design:`` and ``filter:`` sections.
+
+Gain source ``abar``: ``printed`` designs F on the paper's printed (V.2), which gives the
+paper's own F (V.4); ``paper`` or ``jacobian`` design on A-bar = A_qj of that model. The
+stability condition (IV.4) is checked on one consistent model (``check_model``): its own
+A-bar = A_qj, its P0, and its A_qk, for k = 1..N as in the paper; lambda_0 (hover, t_0)
+is reported too but, as in the paper, not required.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .beard_jones import (GAIN_SOURCES, BeardJonesGains, coefficients_from_poles,
+                          design_beard_jones, designed_poles)
+from ..control.lq_bj import FRAME_SWITCH_POLICIES, ControlLaw
+from ..errors import ParameterError
+from .linear_model import DESIGN_MODELS, input_matrix, model_matrices
+from .lq_design import check_stability, lq_design, stability_margins
+from ..paper_values import ABAR_V2, BJ_GAINS
+from ..model.params import AircraftParams
+from ..schema import ConstraintError, param, section
+
+__all__ = ["DesignConfig", "FilterConfig", "ControllerDesign", "design_controller",
+           "ABAR_SOURCES"]
+
+ABAR_SOURCES = ("printed",) + DESIGN_MODELS
+
+
+@dataclass(frozen=True)
+class DesignConfig:
+    """LQ design (IV.2)-(IV.5): A-bar source, check model, j, diagonal Q0 and R, and the
+    aircraft model the controller is designed and checked on."""
+
+    abar: str = param("printed", "", "A-bar of the LQ design: printed (V.2), paper or jacobian",
+                      choices=ABAR_SOURCES)
+    check_model: str = param("auto", "", "model of the stability check (IV.4); auto: "
+                             "jacobian for abar printed, else the abar model",
+                             choices=("auto",) + DESIGN_MODELS)
+    j: int = param(10, "-", "index j of A-bar = A_qj", ge=0)
+    Q0: tuple = param((1.0, 1.0, 1.0, 1.0, 2.0, 2.0), "-", "diagonal of Q0 of (IV.3)",
+                      length=6, gt=0.0)
+    R: tuple = param((0.05, 1.0), "-", "diagonal of R of (IV.3)", length=2, gt=0.0)
+    aircraft: AircraftParams = section(
+        AircraftParams, "the aircraft as the controller's design model knows it (trim, "
+        "gains, the (IV.4) check); each key defaults to the real aircraft's", follows="aircraft")
+
+    def __post_init__(self):
+        if self.check_model == "auto":      # resolved here, so a resolved scenario is explicit
+            object.__setattr__(self, "check_model",
+                               "jacobian" if self.abar == "printed" else self.abar)
+        if self.abar != "printed" and self.check_model != self.abar:
+            raise ConstraintError(
+                f"design.check_model {self.check_model!r} must equal design.abar "
+                f"{self.abar!r}: A-bar and A_qk come from one model",
+                ("design.check_model", "design.abar"))
+
+
+@dataclass(frozen=True)
+class FilterConfig:
+    """Beard-Jones filter (IV.7)-(IV.9): on/off, poles (rho_x, rho_z, r), gains, frame switch."""
+
+    enabled: bool = param(False, "", "Beard-Jones disturbance rejection (IV.7) on or off")
+    rho_x: float = param(4.25, "rad/s", "double pole of the x^ subsystem", gt=0.0)
+    rho_z: float = param(5.51, "rad/s", "double pole of the z^-theta subsystem", gt=0.0)
+    r: float = param(6.0, "-", "ratio of the second double pole, r rho_z", gt=0.0)
+    gains: str = param("derived", "", "Beard-Jones coefficients: derived (from the poles) or "
+                       "printed (rounded k11..k24)", choices=GAIN_SOURCES)
+    frame_switch: str = param("keep", "", "filter state when Theta-bar_k switches: keep or "
+                              "rotate", choices=FRAME_SWITCH_POLICIES)
+
+    def coefficients(self):
+        if self.gains == "printed":
+            return BeardJonesGains(**BJ_GAINS)
+        return coefficients_from_poles(self.rho_x, self.rho_z, self.r)
+
+
+@dataclass(frozen=True)
+class ControllerDesign:
+    """Everything the control law needs, and the evidence of its checks."""
+
+    design: object           # LQDesign that F comes from
+    check: object            # LQDesign on the check model (A-bar = A_qj of that model)
+    check_model: str
+    margins: np.ndarray      # (N+1,) lambda_k* for k = 0..N on the check model
+    bj_filter: object = None
+    config: DesignConfig = field(default_factory=DesignConfig)
+    filter_config: FilterConfig = field(default_factory=FilterConfig)
+
+    @property
+    def gain(self):
+        return self.design.gain
+
+    def control_law(self, control_period):
+        """A fresh ControlLaw stepper (filter state zero) with this design."""
+        return ControlLaw(self.gain, control_period,
+                          self.bj_filter if self.filter_config.enabled else None,
+                          self.filter_config.frame_switch)
+
+
+def design_controller(path, config=DesignConfig(), filter_config=FilterConfig(), enforce=True):
+    """Design F, check (IV.4) for k = 1..N, and design the Beard-Jones filter.
+
+    Raises DesignError naming the k that violates (IV.4) when ``enforce`` is true.
+    """
+    b = input_matrix(path.model.params)
+    n = len(path.partition) - 1
+    if config.j > n:
+        raise ParameterError(f"design.j = {config.j} is beyond the partition (N = {n})")
+    q0, r = np.diag(config.Q0), np.diag(config.R)
+    models = model_matrices(path, config.check_model)
+    check = lq_design(models[config.j], b, q0, r)
+    design = lq_design(ABAR_V2, b, q0, r) if config.abar == "printed" else check
+    margins = stability_margins(check, models)
+    if enforce:
+        check_stability(margins[1:], first_k=1)
+    fc = filter_config
+    bj = design_beard_jones(design.abar, b, design.gain, fc.coefficients(),
+                            poles=designed_poles(fc.rho_x, fc.rho_z, fc.r),
+                            tolerance=1e-6 if fc.gains == "derived" else 1e-2)
+    return ControllerDesign(design, check, config.check_model, margins, bj,
+                            config, filter_config)

@@ -1,0 +1,1 @@
+"""Simulation: the tick clock, the plant simulator and the offline closed loop."""
