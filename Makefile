@@ -7,7 +7,7 @@ STAMP := $(VENV)/.requirements.stamp
 ENV := source scripts/env.sh &&
 PYTEST_ARGS ?=
 
-.PHONY: setup build demo test reproduce figures golden bench clean
+.PHONY: setup build demo test reproduce docs figures golden bench clean
 
 setup: $(STAMP) build
 
@@ -31,6 +31,12 @@ test: setup
 
 reproduce: setup
 	@$(ENV) swqa-reproduce --json docs/reproduction.json --update-doc docs/reproduction.md
+
+# Every generated block of docs/ (tables and numbers that tests check for staleness).
+docs: reproduce
+	@$(ENV) swqa-scenario keys --update-doc docs/scenarios.md
+	@$(ENV) python -m swqa_core.analysis.models_report --update-doc docs/models.md \
+	    --figures docs/figures > /dev/null
 
 # docs/figures: S1, S2, S3 flown through the graph, then the paper's Fig. 2 and Fig. 3.
 figures: setup

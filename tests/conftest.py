@@ -53,44 +53,70 @@ def _base(name):
     return name.removeprefix("sem.").removesuffix("_mutex").removesuffix("_el")
 
 
+def _stale(before, deadline=5.0):
+    """Fast DDS segments created since ``before`` that no live process maps. A process that
+    just exited may still be removing its segments: poll until none is left or the
+    deadline passes."""
+    end = time.monotonic() + deadline
+    while True:
+        mapped = _mapped_shm()
+        left = {f for f in _shm_files() - before if _base(f) not in mapped}
+        if not left or time.monotonic() > end:
+            return left
+        time.sleep(0.05)
+
+
 @pytest.fixture(scope="session", autouse=True)
 def no_stale_shared_memory_at_the_end():
     """Also the tools' own processes (swqa-run, swqa-replay-check) must leave no stale
     Fast DDS segment: checked once for the whole session."""
     before = _shm_files()
     yield
-    time.sleep(0.2)
-    mapped = _mapped_shm()
-    left = {f for f in _shm_files() - before if _base(f) not in mapped}
+    left = _stale(before)
     assert not left, f"stale Fast DDS shared memory after the session: {sorted(left)[:5]}"
 
 
 @pytest.fixture
 def domain():
-    from swqa_graph.processes import domain_lease
+    """A ROS_DOMAIN_ID leased for the test: no run of ours holds it and no DDS participant
+    of anyone else is on it (swqa_graph.domains); the test must leave it as clean."""
+    from swqa_graph.domains import domain_lease, participant_ports
     with domain_lease() as leased:
         yield leased
+        end = time.monotonic() + 10.0
+        while participant_ports(leased) and time.monotonic() < end:
+            time.sleep(0.05)
+        assert not participant_ports(leased), f"participants left on domain {leased}"
 
 
 @pytest.fixture
 def graph(domain, tmp_path, monkeypatch):
     """Start node processes; every one is stopped (SIGINT) at the end of the test and
-    the test fails if a Fast DDS shared-memory file of ours is left behind."""
+    the test fails if a Fast DDS shared-memory file of ours is left behind. The test
+    process itself (the probe) joins the domain explicitly; ROS_DOMAIN_ID is not put in
+    its environment, so tools it starts lease domains of their own."""
     from swqa_graph.processes import NodeProcess, clean_shared_memory, ros_env
     env = ros_env(domain)
-    for key in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE"):
-        monkeypatch.setenv(key, env[key])
+    monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    monkeypatch.delenv("ROS_DOMAIN_ID", raising=False)
     before = _shm_files()
 
     class Graph:
         def __init__(self):
             self.nodes = []
             self.env = env
+            self.domain = domain
             self.log_dir = tmp_path / "logs"
             self.killed = False
 
         def start(self, label, package, exe, *ros_args):
             node = NodeProcess(label, package, exe, list(ros_args), env, self.log_dir)
+            self.nodes.append(node)
+            return node
+
+        def run(self, label, *argv):
+            """Any command on the test's domain (its environment), stopped at the end."""
+            node = NodeProcess(label, None, None, env=env, log_dir=self.log_dir, argv=argv)
             self.nodes.append(node)
             return node
 
@@ -104,9 +130,7 @@ def graph(domain, tmp_path, monkeypatch):
     harness.stop_all()
     if harness.killed:
         clean_shared_memory()
-    time.sleep(0.1)
-    mapped = _mapped_shm()
-    left = {f for f in _shm_files() - before if _base(f) not in mapped}
+    left = _stale(before)
     if not harness.killed:
         assert not left, (f"stale Fast DDS shared memory left behind: {sorted(left)[:5]}; "
                           f"exit codes {[n.poll() for n in harness.nodes]}")
@@ -118,12 +142,13 @@ def probe(graph):
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
-    rclpy.init()
+    rclpy.init(domain_id=graph.domain)
     node = Node("test_probe")
     executor = SingleThreadedExecutor()
     executor.add_node(node)
 
     def spin_until(predicate, timeout):
+        """Spin until ``predicate()`` holds or ``timeout`` [s] passes; its last value."""
         end = time.monotonic() + timeout
         while not predicate() and time.monotonic() < end:
             executor.spin_once(timeout_sec=0.02)

@@ -7,12 +7,14 @@ import random
 
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
-from swqa_msgs.msg import ControlCommand, ControllerStatus, PlantState, ReferenceState
+from std_msgs.msg import String
+from swqa_msgs.msg import (ControlCommand, ControllerStatus, MeasuredState, PlantState,
+                           ReferenceState)
 
 from swqa_graph.cdr import CdrCodec, MalformedMessage
 from swqa_graph.conversions import decode_command, plant_state_cdr, plant_state_to_msg
 
-TYPES = [PlantState, ControlCommand, ControllerStatus, ReferenceState]
+TYPES = [PlantState, MeasuredState, ControlCommand, ControllerStatus, ReferenceState]
 
 
 def random_record(codec, frame_id, rng):
@@ -21,6 +23,8 @@ def random_record(codec, frame_id, rng):
     for name, default in zip(codec.Record._fields, codec.from_msg(codec.msg_class())):
         if name == "header_frame_id":
             values.append(frame_id)
+        elif isinstance(default, str):                  # the other strings: any text
+            values.append(rng.choice(["", "trim,feedback,rejection", "fixed_wing", "é"]))
         elif isinstance(default, bool):
             values.append(rng.random() < 0.5)
         elif isinstance(default, float):
@@ -52,11 +56,11 @@ def test_codec_agrees_with_rclpy_serialization(msg_class, frame_id):
 
 def test_codec_keeps_special_floats():
     codec = CdrCodec(ControlCommand)
-    record = codec.from_msg(ControlCommand(thrust=math.nan, pitch_moment=-math.inf,
-                                           trim_thrust=5e-324))
-    back = decode_command(serialize_message(codec.to_msg(record)))
+    msg = ControlCommand(thrust=math.nan, pitch_moment=-math.inf, part_names="trim")
+    msg.part_thrust[0] = 5e-324
+    back = decode_command(serialize_message(codec.to_msg(codec.from_msg(msg))))
     assert math.isnan(back.thrust) and back.pitch_moment == -math.inf
-    assert back.trim_thrust == 5e-324
+    assert back.part_thrust[0] == 5e-324 and back.part_names == "trim"
 
 
 def test_plant_publishes_the_bytes_of_its_message():
@@ -67,8 +71,11 @@ def test_plant_publishes_the_bytes_of_its_message():
     sc = load_scenario("S2")
     model = sc.model()
     state = initial_state(sc.reference_path(model).sample(0.0))
-    health = {"rejected": 3, "late": 1, "stale": True, "limited": False}
-    args = (42, 0.21, state, model.air_data(state), (15.5, -0.01), (0.3, -0.2), health)
+    from swqa_core.sim.plant import PeriodReport
+    health = {"rejected": 3, "foreign": 2, "late": 1, "stale": True}
+    period = PeriodReport(15.5, -0.01, True, 16.0, -0.02, 15.4, -0.01, True, False, False, True)
+    args = (42, 0.21, state, model.air_data(state, (0.5, -0.1)), (0.5, -0.1), period,
+            (0.3, -0.2), health)
     msg = deserialize_message(plant_state_cdr(*args), PlantState)
     assert msg == plant_state_to_msg(*args)
     assert (msg.sequence, msg.t, msg.commands_rejected, msg.command_stale) == (42, 0.21, 3, True)
@@ -85,3 +92,9 @@ def test_plant_publishes_the_bytes_of_its_message():
 def test_malformed_bytes_are_rejected(data):
     with pytest.raises(MalformedMessage):
         decode_command(data)
+
+
+def test_codec_reads_the_scenario_string():
+    """The recorder reads /swqa/scenario (std_msgs/String) with the same codec."""
+    text = "name: S2\npath: {t_N: 5.0}\n" + "x" * 1000
+    assert CdrCodec(String).decode(serialize_message(String(data=text))).data == text

@@ -16,8 +16,8 @@ class Block(importlib.abc.MetaPathFinder):
             raise ImportError('blocked: ' + name)
 sys.meta_path.insert(0, Block())
 import pkgutil, importlib, swqa_core
-for m in pkgutil.iter_modules(swqa_core.__path__):
-    importlib.import_module('swqa_core.' + m.name)
+for m in pkgutil.walk_packages(swqa_core.__path__, 'swqa_core.'):
+    importlib.import_module(m.name)
 print('imported', swqa_core.__file__)
 """
 
@@ -29,7 +29,7 @@ def test_imports_without_rclpy():
 
 
 def test_no_ros_import_in_source():
-    for path in (CORE / "swqa_core").glob("*.py"):
+    for path in (CORE / "swqa_core").rglob("*.py"):
         text = path.read_text()
         assert "import rclpy" not in text and "from rclpy" not in text, path
 

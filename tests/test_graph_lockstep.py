@@ -1,4 +1,5 @@
-"""The node graph in lock-step equals the offline simulation of the same scenario."""
+"""The node graph in lock-step equals the offline simulation of the same scenario, also
+with the real aircraft or only the controller's design model changed."""
 
 import numpy as np
 import pytest
@@ -15,7 +16,7 @@ def fly(graph, probe, scenario):
     commands = subscribe(probe, ControlCommand, topics.COMMAND)
     statuses = subscribe(probe, ControllerStatus, topics.STATUS)
     plant = start_graph(graph, scenario, probe=probe)
-    n = load_scenario(scenario).simulation.control_steps
+    n = scenario.simulation.control_steps
     assert probe.spin_until(lambda: plant.poll() is not None, 120), plant.output()[-2000:]
     assert plant.poll() == 0, plant.output()[-2000:]
     probe.spin_until(lambda: len(commands) >= n + 1 and len(statuses) >= n + 1, 10)
@@ -26,14 +27,18 @@ def fly(graph, probe, scenario):
 def as_arrays(states, commands):
     commands = sorted(commands, key=lambda m: m.sequence)
     s = np.array([[m.x, m.z, m.x_dot, m.z_dot, m.pitch, m.pitch_rate] for m in states])
-    c = np.array([[m.thrust, m.pitch_moment, m.rejection_thrust] for m in commands])
+    c = np.array([[m.thrust, m.pitch_moment, m.part_thrust[2]] for m in commands])
     return s, c
 
 
-@pytest.mark.parametrize("scenario", ["S1", "S2"])
-def test_lockstep_equals_offline(graph, probe, scenario):
-    states, commands, statuses, plant = fly(graph, probe, scenario)
-    sc = load_scenario(scenario)
+@pytest.mark.parametrize("name,changes", [
+    ("S1", {}), ("S2", {}),
+    ("S1", {"aircraft.mass": 1.76}),          # a heavier aircraft, designed for as it is
+    ("S2", {"design.aircraft.mass": 1.44}),   # the controller believes it is 10 % lighter
+])
+def test_lockstep_equals_offline(graph, probe, name, changes):
+    sc = load_scenario(name, overrides=changes)
+    states, commands, statuses, plant = fly(graph, probe, sc)
     offline = simulate(sc)
     n = sc.simulation.control_steps
     assert [m.sequence for m in states] == list(range(n + 1)), "states"
@@ -49,15 +54,18 @@ def test_lockstep_equals_offline(graph, probe, scenario):
     x = np.array([m.incremental_state for m in statuses])
     assert np.max(np.abs(x - np.array([o.x for o in offline.outputs]))) <= 1e-9
     assert info["periods"] == n
+    if changes:       # the change reached the flight: it is not the plain scenario's
+        plain = simulate(load_scenario(name)).record.state
+        assert np.max(np.abs(plain - offline.record.state)) > 1e-3
 
 
 def test_two_runs_are_identical(graph, probe):
-    first = fly(graph, probe, "S2")
+    first = fly(graph, probe, load_scenario("S2"))
     s1, c1 = as_arrays(first[0], first[1])
     first[0].clear()
     first[1].clear()
     graph.nodes.clear()
-    second = fly(graph, probe, "S2")
+    second = fly(graph, probe, load_scenario("S2"))
     s2, c2 = as_arrays(second[0], second[1])
     assert [m.sequence for m in second[0]] == list(range(1001)), second[3].output()[-1500:]
     assert s1.shape == s2.shape == (1001, 6)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from swqa_core.analysis.metrics import flight_metrics
+from swqa_core.analysis.metrics import scenario_metrics
 from swqa_core.scenario import load_scenario
 from swqa_core.sim.simulate import simulate
 
@@ -13,9 +13,8 @@ def runs():
     out = {}
     for name in ("S1", "S2", "S3"):
         sc = load_scenario(name)
-        model = sc.model()
-        res = simulate(sc, model=model)
-        out[name] = (sc, res, flight_metrics(res.record, model, sc.path.t_N, sc.no_fall))
+        res = simulate(sc)
+        out[name] = (sc, res, scenario_metrics(res.record, sc))
     return out
 
 
@@ -52,7 +51,7 @@ def test_deterministic(runs):
 
 
 def test_actuator_limits_clip_and_report():
-    sc = load_scenario("S2", {"limits": {"thrust_min": 0.0, "thrust_max": 22.0}})
+    sc = load_scenario("S2", {"actuators.thrust_min": 0.0, "actuators.thrust_max": 22.0})
     res = simulate(sc)
     applied = res.record.thrust[:-1]
     assert applied.min() >= 0.0 and applied.max() <= 22.0
@@ -61,7 +60,7 @@ def test_actuator_limits_clip_and_report():
 
 def test_frame_switch_rotate_option_changes_only_the_filter():
     keep = simulate(load_scenario("S2"))
-    rot = simulate(load_scenario("S2", {"filter": {"frame_switch": "rotate"}}))
+    rot = simulate(load_scenario("S2", {"filter.frame_switch": "rotate"}))
     k1 = int(np.searchsorted(keep.record.t, 2.8269))
     assert np.array_equal(keep.record.state[:k1 + 1], rot.record.state[:k1 + 1])
     assert not np.array_equal(keep.record.state[-1], rot.record.state[-1])

@@ -3,9 +3,9 @@ by SIGINT loses nothing received; SIGKILL leaves a file readable to its last chu
 
 import dataclasses
 import json
+import os
 import signal
 import subprocess
-import time
 
 import numpy as np
 import pytest
@@ -13,7 +13,7 @@ import yaml
 from rosgraph_msgs.msg import Clock
 from swqa_msgs.msg import ControlCommand, PlantState, ReferenceState
 
-from graph_helpers import start_graph, subscribe, summary
+from graph_helpers import start_graph, subscribe, summary, wait_for_output
 from swqa_bag.bag_reader import read_bag
 from swqa_graph import topics
 from swqa_graph.processes import executable
@@ -22,8 +22,10 @@ from swqa_graph.processes import executable
 @pytest.fixture(scope="module")
 def s2_bag(tmp_path_factory):
     bags = tmp_path_factory.mktemp("bags")
+    env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
     proc = subprocess.run([str(executable("swqa_bringup", "swqa-run")), "S2", "--bag", "s2",
-                           "--bags-dir", str(bags)], capture_output=True, text=True, timeout=300)
+                           "--bags-dir", str(bags)], capture_output=True, text=True, timeout=300,
+                          env=env)
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     return bags / "s2"
 
@@ -52,21 +54,24 @@ def test_two_readers_agree(s2_bag):
     theirs = _rosbags_read(s2_bag)
     assert set(ours.messages) == set(theirs) == set(topics.GRAPH_TOPICS)
     for topic, msgs in ours.messages.items():
-        assert len(msgs) == len(theirs[topic]) == 1001
+        assert len(msgs) == len(theirs[topic]) == (3 if topic == topics.SCENARIO else 1001)
         assert ours.log_times[topic] == [stamp for stamp, _ in theirs[topic]]
         for a, (_, b) in zip(msgs[::50], theirs[topic][::50]):
             for name in _fields(b):
                 va, vb = getattr(a, name), getattr(b, name)
                 if hasattr(vb, "sec"):
                     va, vb = (va.sec, va.nanosec), (vb.sec, vb.nanosec)
-                assert np.array_equal(np.asarray(va), np.asarray(vb)), (topic, name)
+                va, vb = np.asarray(va), np.asarray(vb)
+                same = (np.array_equal(va, vb, equal_nan=True) if va.dtype.kind == "f"
+                        else np.array_equal(va, vb))
+                assert same, (topic, name)
 
 
 def test_bag_layout_is_rosbag2(s2_bag):
     meta = yaml.safe_load((s2_bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     assert meta["storage_identifier"] == "mcap" and meta["version"] == 9
     assert meta["relative_file_paths"] == ["s2_0.mcap"]
-    assert meta["message_count"] == 5 * 1001
+    assert meta["message_count"] == 6 * 1001 + 3     # six tick topics, three scenarios
     contents = read_bag(s2_bag)
     for entry in meta["topics_with_message_count"]:
         tm = entry["topic_metadata"]
@@ -75,10 +80,15 @@ def test_bag_layout_is_rosbag2(s2_bag):
         channel = contents.channel_metadata[tm["name"]]
         assert channel["topic_type_hash"] == tm["type_description_hash"]
         assert yaml.safe_load(channel["offered_qos_profiles"])[0]["reliability"] == "reliable"
+    assert meta["custom_data"]["swqa.version"].startswith("0.1.0")
     assert "serialized_metadata" in contents.mcap_metadata["rosbag2"]
     schema = contents.schemas["swqa_msgs/msg/PlantState"]
     assert "=" * 80 + "\nMSG: std_msgs/Header" in schema and "MSG: builtin_interfaces/Time" in schema
-    assert meta["custom_data"]["swqa.scenario"] == "S2"
+    from swqa_core.scenario import load_scenario, to_yaml
+    stored = meta["custom_data"]["swqa.resolved_scenario"]
+    assert stored == to_yaml(load_scenario("S2"))            # the whole resolved scenario
+    assert contents.mcap_metadata["swqa"]["swqa.resolved_scenario"] == stored
+    assert [m.data for m in contents.messages[topics.SCENARIO]] == [stored] * 3
 
 
 def test_type_hashes_match_ros(s2_bag):
@@ -99,7 +109,7 @@ def _recorded_graph(graph, probe, bag, scenario="S2"):
     recorder = graph.start("recorder", "swqa_bag", "recorder", "-p", f"bag:={bag}",
                            "-p", "flush_period:=0.2")
     plant = start_graph(graph, scenario, "-p", "mode:=realtime", "-p", "wait_for_recorder:=true",
-                        subscribers=3, probe=probe)
+                        state_subscribers=2, probe=probe)
     return recorder, plant, received
 
 
@@ -123,7 +133,7 @@ def test_sigint_mid_run_keeps_everything_received(graph, probe, tmp_path):
     counts = {e["topic_metadata"]["name"]: e["message_count"] for e in meta["topics_with_message_count"]}
     assert counts == {t: contents.count(t) for t in counts}
     assert meta["message_count"] == sum(counts.values())
-    assert report["lost"] == 0
+    assert report["lost"] == {}
 
 
 def test_sigkill_leaves_a_readable_file(graph, probe, tmp_path):
@@ -149,7 +159,7 @@ def test_topic_that_never_appears(graph, tmp_path):
     bag = tmp_path / "empty"
     recorder = graph.start("recorder", "swqa_bag", "recorder", "-p", f"bag:={bag}",
                            "-p", "topics:=['/swqa/never']")
-    time.sleep(2.0)
+    assert wait_for_output(recorder, "recording /swqa/never", 30), recorder.output()
     assert recorder.poll() is None
     recorder.send(signal.SIGINT)
     assert recorder.wait(20) == 0

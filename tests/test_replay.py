@@ -1,13 +1,17 @@
-"""The bag player, the replay-into-controller check and the report, on the golden S2 bag."""
+"""The bag player, the replay-into-controller check and the report: on the golden S2 bag,
+and on bags whose scenario file was edited after they were recorded."""
 
 import json
+import os
 import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
 from rosgraph_msgs.msg import Clock
-from swqa_msgs.msg import ControlCommand, ControllerStatus, PlantState, ReferenceState
+from std_msgs.msg import String
+from swqa_msgs.msg import (ControlCommand, ControllerStatus, MeasuredState, PlantState,
+                           ReferenceState)
 
 from swqa_bag.bag_reader import read_raw
 from swqa_bringup.report import PANELS
@@ -17,14 +21,15 @@ from swqa_graph.processes import executable
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = ROOT / "bags" / "golden" / "S2"
 TYPES = {topics.REFERENCE: ReferenceState, topics.PLANT_STATE: PlantState,
-         topics.COMMAND: ControlCommand, topics.STATUS: ControllerStatus, topics.CLOCK: Clock}
+         topics.MEASURED_STATE: MeasuredState, topics.COMMAND: ControlCommand,
+         topics.STATUS: ControllerStatus, topics.CLOCK: Clock, topics.SCENARIO: String}
 
 
 def test_golden_bag_is_small_and_complete():
     size = sum(p.stat().st_size for p in GOLDEN.iterdir())
     assert size < 2 * 1024 * 1024
     raw = read_raw(GOLDEN)
-    assert set(raw.types) == set(topics.GRAPH_TOPICS) and len(raw.messages) == 5 * 1001
+    assert set(raw.types) == set(topics.GRAPH_TOPICS) and len(raw.messages) == 6 * 1001 + 3
 
 
 def _play(graph, probe, *args):
@@ -36,8 +41,8 @@ def _play(graph, probe, *args):
         def on(data, t=topic):
             got[t].append(bytes(data))
             arrivals[t].append(time.monotonic())
-        qos = topics.CLOCK_QOS if topic == topics.CLOCK else QoSProfile(
-            depth=2000, reliability=ReliabilityPolicy.RELIABLE)
+        # A history deeper than the bag: a busy test process must never lose a sample.
+        qos = QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE)
         probe.create_subscription(cls, topic, on, qos, raw=True)
     player = graph.start("player", "swqa_bag", "player", "-p", f"bag:={GOLDEN}", "-p", "clock:=true",
                          "-p", "min_subscribers:=1", *args)
@@ -67,9 +72,14 @@ def test_timed_playback_keeps_the_intervals(graph, probe):
     assert np.median(err) <= 0.5e-3 and np.percentile(err, 99) <= 5e-3, (np.median(err), err.max())
 
 
-def _check(*args):
-    return subprocess.run([str(executable("swqa_bringup", "swqa-replay-check")), str(GOLDEN), *args],
-                          capture_output=True, text=True, timeout=300)
+def _tool(name, *args):
+    env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
+    return subprocess.run([str(executable("swqa_bringup", name)), *map(str, args)],
+                          capture_output=True, text=True, timeout=300, env=env)
+
+
+def _check(*args, bag=GOLDEN):
+    return _tool("swqa-replay-check", bag, *args)
 
 
 def test_replay_check_passes_on_the_golden_bag():
@@ -93,15 +103,11 @@ def test_report_writes_every_panel_and_the_runner_metrics(tmp_path):
     summaries = {}
     for name in ("S1", "S3"):
         out = tmp_path / f"{name}.json"
-        proc = subprocess.run([str(executable("swqa_bringup", "swqa-run")), name, "--bag", name,
-                               "--bags-dir", str(bags), "--json", str(out)],
-                              capture_output=True, text=True, timeout=300)
+        proc = _tool("swqa-run", name, "--bag", name, "--bags-dir", bags, "--json", out)
         assert proc.returncode == 0, proc.stderr[-2000:]
         summaries[name] = json.loads(out.read_text())["metrics"]
     figs = tmp_path / "figs"
-    proc = subprocess.run([str(executable("swqa_bringup", "swqa-report")), str(bags / "S1"),
-                           str(bags / "S3"), "--out", str(figs)], capture_output=True, text=True,
-                          timeout=300)
+    proc = _tool("swqa-report", bags / "S1", bags / "S3", "--out", figs)
     assert proc.returncode == 0, proc.stderr
     for panel in PANELS:
         png = figs / f"{panel}.png"
@@ -130,3 +136,44 @@ def test_player_rejects_a_topic_not_in_the_bag(graph):
     player = graph.start("player", "swqa_bag", "player", "-p", f"bag:={GOLDEN}",
                          "-p", "topics:=['/nope']")
     assert player.wait(30) == 2 and "/nope" in player.output()
+
+
+def test_a_bag_keeps_its_scenario_when_the_file_changes(tmp_path):
+    """Record a bag of a scenario file, then edit the file: replay-check is still
+    IDENTICAL and the report unchanged, because both read the bag's own scenario."""
+    scenario = tmp_path / "mine.yaml"
+    scenario.write_text("base: S2\nfilter: {rho_x: 4.0}\n")
+    bags = tmp_path / "bags"
+    proc = _tool("swqa-run", scenario, "--bag", "mine", "--bags-dir", bags)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    before = _tool("swqa-report", bags / "mine", "--out", tmp_path / "before")
+    assert before.returncode == 0, before.stderr
+    scenario.write_text("base: S2\nfilter: {rho_x: 6.0}\naircraft: {mass: 1.7}\n")
+    proc = _check(bag=bags / "mine")
+    assert proc.returncode == 0 and "IDENTICAL" in proc.stdout, proc.stdout + proc.stderr
+    after = _tool("swqa-report", bags / "mine", "--out", tmp_path / "after")
+    assert after.returncode == 0, after.stderr
+    assert (tmp_path / "before" / "metrics.json").read_text() == \
+        (tmp_path / "after" / "metrics.json").read_text()
+
+
+def test_a_bag_of_the_old_layout_is_refused_or_read_against_a_named_scenario(tmp_path):
+    """The first layout stored only the scenario's name and overrides."""
+    from swqa_bag.bag_writer import BagWriter
+    old = tmp_path / "old"
+    raw = read_raw(GOLDEN)
+    writer = BagWriter(old)
+    for topic, type_name in raw.types.items():
+        if topic != topics.SCENARIO:
+            writer.add_topic(topic, type_name, raw.qos[topic])
+    for topic, log_time, data in raw.messages:
+        if topic != topics.SCENARIO:
+            writer.write(topic, data, log_time)
+    writer.custom_data = {"swqa.scenario": "S2", "swqa.scenario_overrides": "{}"}
+    writer.close()
+    for tool, extra in (("swqa-report", ["--out", tmp_path / "figs"]), ("swqa-replay-check", [])):
+        proc = _tool(tool, old, *extra)
+        assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
+        assert "names scenario 'S2'" in proc.stderr and "--scenario" in proc.stderr
+    proc = _check("--scenario", "S2", bag=old)
+    assert proc.returncode == 0 and "IDENTICAL" in proc.stdout, proc.stdout + proc.stderr

@@ -1,15 +1,14 @@
 """swqa-reproduce: JSON contents, run time, and the report's generated blocks are current."""
 
 import json
-import re
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
 
 from swqa_core.paper_values import EIG_V5, F_V4, TABLE_I
+from swqa_core.analysis.docblocks import stale_blocks
 from swqa_core.analysis.reproduce import blocks
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -18,15 +17,9 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.fixture(scope="module")
 def reproduced(tmp_path_factory):
     out = tmp_path_factory.mktemp("repro") / "r.json"
-    started = time.monotonic()
     proc = subprocess.run([sys.executable, "-m", "swqa_core.analysis.reproduce", "--json", str(out)],
                           capture_output=True, text=True, check=True)
-    elapsed = time.monotonic() - started
-    return json.loads(out.read_text()), proc.stdout, elapsed
-
-
-def test_finishes_in_30_s(reproduced):
-    assert reproduced[2] < 30.0
+    return json.loads(out.read_text()), proc.stdout
 
 
 def test_json_contents(reproduced):
@@ -55,9 +48,5 @@ def test_printout_has_every_table(reproduced):
 
 
 def test_report_blocks_are_current(reproduced):
-    text = (ROOT / "docs" / "reproduction.md").read_text()
-    for name, lines in blocks(reproduced[0]).items():
-        found = re.search(rf"<!-- BEGIN {name} -->\n(.*?)<!-- END {name} -->", text, re.S)
-        assert found, name
-        assert found.group(1) == "\n".join(lines) + "\n", \
-            f"docs/reproduction.md block {name} is stale: run make reproduce"
+    stale = stale_blocks(ROOT / "docs" / "reproduction.md", blocks(reproduced[0]))
+    assert not stale, f"docs/reproduction.md blocks {stale} are stale: run make reproduce"

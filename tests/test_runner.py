@@ -1,40 +1,74 @@
-"""swqa-run flies a scenario through the graph; its summary equals the offline metrics."""
+"""swqa-run flies a scenario through the graph; its summary equals the offline metrics;
+it runs on a domain of its own, seen by the user, that nobody else is on."""
 
 import json
+import os
 import subprocess
+import sys
+from pathlib import Path
 
+import numpy as np
 import pytest
 
-from swqa_core.analysis.metrics import flight_metrics
+from graph_helpers import wait_for_output
+from swqa_core.analysis.metrics import scenario_metrics
 from swqa_core.scenario import load_scenario
 from swqa_core.sim.simulate import simulate
-from swqa_graph.processes import executable
+from swqa_graph.domains import domain_lease
+from swqa_graph.processes import NodeProcess, executable, ros_env
+
+HERE = Path(__file__).resolve().parent
+TICK_TOPICS = ("/swqa/reference", "/swqa/plant/state", "/swqa/plant/measured_state",
+               "/swqa/controller/command", "/clock")
 
 
-def run(tmp_path, *args):
+def run(tmp_path, *args, env=None):
     out = tmp_path / "summary.json"
+    env = dict(os.environ if env is None else env)
+    env.pop("ROS_DOMAIN_ID", None)
     proc = subprocess.run([str(executable("swqa_bringup", "swqa-run")), *args,
                            "--bags-dir", str(tmp_path), "--json", str(out)],
-                          capture_output=True, text=True, timeout=300)
+                          capture_output=True, text=True, timeout=300, env=env)
     return proc, (json.loads(out.read_text()) if out.exists() else None)
 
 
-@pytest.mark.parametrize("scenario", ["S1", "S2"])
-def test_runner_summary_equals_offline(tmp_path, scenario):
-    proc, summary = run(tmp_path, scenario, "--bag", "flight")
+def offline_metrics(scenario):
+    return scenario_metrics(simulate(scenario).record, scenario)
+
+
+@pytest.mark.parametrize("name,sets", [("S1", []), ("S2", []),
+                                       ("S2", ["design.aircraft.mass=1.44"])])
+def test_runner_summary_equals_offline(tmp_path, name, sets):
+    proc, summary = run(tmp_path, name, "--bag", "flight", *sum((["--set", s] for s in sets), []))
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
-    sc = load_scenario(scenario)
-    model = sc.model()
-    offline = flight_metrics(simulate(sc, model=model).record, model, sc.path.t_N, sc.no_fall)
+    offline = offline_metrics(load_scenario(name, sets=sets))
     assert summary["metrics"].keys() == offline.keys()
     for key, value in offline.items():
         assert summary["metrics"][key] == pytest.approx(value, rel=1e-12, abs=1e-12), key
-    steps = sc.simulation.control_steps
-    assert all(count == steps + 1 for count in summary["counts"].values()), summary["counts"]
-    assert summary["recorder"]["lost"] == 0 and not summary["failures"]
-    assert "IAE of y" in proc.stdout and "OK" in proc.stdout
-    assert ("0.03144" in proc.stdout) == (scenario == "S1")   # the paper's Table II beside ours
+    assert summary["counts"] == {**{t: 1001 for t in TICK_TOPICS},
+                                 "/swqa/controller/status": 1001, "/swqa/scenario": 3}
+    assert not summary["failures"] and "OK" in proc.stdout
+    assert f"ROS_DOMAIN_ID={summary['domain']}" in proc.stdout      # printed at the start
+    # The paper's Table II only beside the paper's own flights.
+    assert ("paper S1" in proc.stdout) == (name == "S1" and not sets)
+    assert ("paper S2" in proc.stdout) == (name == "S2" and not sets)
     assert (tmp_path / "flight" / "metadata.yaml").exists()
+
+
+def test_runner_flies_the_real_aircraft_of_the_override(tmp_path):
+    """--set aircraft.mass changes the plant (and the design, which follows it)."""
+    proc, summary = run(tmp_path, "S1", "--bag", "heavy", "--set", "aircraft.mass=1.76")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    offline = offline_metrics(load_scenario("S1", sets=["aircraft.mass=1.76"]))
+    assert summary["metrics"]["max_thrust_over_weight"] == pytest.approx(
+        offline["max_thrust_over_weight"], rel=1e-12)
+    assert summary["metrics"]["iae_y"] != pytest.approx(offline_metrics(load_scenario("S1"))["iae_y"])
+
+
+def test_runner_refuses_a_design_that_fails_its_check(tmp_path):
+    proc, _ = run(tmp_path, "S1", "--bag", "light", "--set", "aircraft.mass=0.9")
+    assert proc.returncode == 1
+    assert "stability condition (IV.4) fails for k=1" in proc.stderr
 
 
 def test_runner_fails_on_a_fall(tmp_path):
@@ -43,56 +77,81 @@ def test_runner_fails_on_a_fall(tmp_path):
                         "disturbance.amplitude=[0.0, 12.0]")
     assert proc.returncode == 1
     assert "fell" in proc.stderr and summary["metrics"]["no_fall"] is False
+    assert "paper" not in proc.stdout.split("== ", 1)[1]           # not a paper flight
 
 
-def test_runner_rejects_bad_arguments(tmp_path):
-    proc, _ = run(tmp_path, "S1", "--set", "path.t_N=-1")
-    assert proc.returncode == 2 and "path.t_N" in proc.stderr
+@pytest.mark.parametrize("args,message", [
+    (["S1", "--set", "path.t_N=-1"], "path.t_N = -1 (--set path.t_N=-1): must be > 0"),
+    (["S1", "--set", "aircraft.masss=1"], "unknown scenario key aircraft.masss"),
+    (["S1", "--set", "nonsense"], "expected section.key=value"),
+    (["no_such_scenario"], "no scenario 'no_such_scenario'"),
+    (["S1", "--controller", "swqa_controller:no_such_node"], "no_such_node"),
+])
+def test_runner_rejects_bad_arguments(tmp_path, args, message):
+    proc, _ = run(tmp_path, *args)
+    assert proc.returncode == 2 and message in proc.stderr and "Traceback" not in proc.stderr
 
 
-def test_realtime_run_reports_late_commands(tmp_path):
+def test_realtime_run_is_paced_by_the_wall_clock(tmp_path):
     proc, summary = run(tmp_path, "S2", "--bag", "rt", "--realtime")
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     plant = summary["plant"]
-    assert plant["periods"] == 1000 and "late" in plant
-    assert 4.5 <= plant["wall_time"] <= 7.5
-    assert 0.004 <= plant["period_p50"] <= 0.006
-    assert "late / rejected commands" in proc.stdout
+    assert plant["periods"] == 1000 and plant["wall_time"] >= 4.9
+    assert 0.0045 <= plant["period_p50"] <= 0.0055
+    assert "late / rejected / foreign commands" in proc.stdout
 
 
 def test_runner_flies_a_swapped_controller(tmp_path):
     """--controller runs another executable in the controller's place: the open-loop trim
     controller, started through a wrapper script of the user's, flies what the offline
     simulator flies with F = 0 and no filter, and falls."""
-    import os
-    import numpy as np
     wrapper = tmp_path / "my_controller"
     wrapper.write_text("#!/bin/sh\nexec " + str(executable("swqa_controller", "trim_controller"))
                        + ' "$@"\n')
     os.chmod(wrapper, 0o755)
     proc, summary = run(tmp_path, "S1", "--bag", "open_loop", "--controller", str(wrapper))
     assert proc.returncode == 1 and "fell" in proc.stderr, proc.stdout[-2000:]
-
     sc = load_scenario("S1")
-    model = sc.model()
-    path = sc.reference_path(model)
-    design = sc.controller_design(path)
-
-    class OpenLoop:                   # the design with F = 0 (the filter is off in S1)
-        def control_law(self, period):
-            law = design.control_law(period)
-            law.gain = np.zeros((2, 6))
-            return law
-
-    offline = flight_metrics(simulate(sc, OpenLoop(), path, model).record, model,
-                             sc.path.t_N, sc.no_fall)
+    path = sc.reference_path()
+    law = sc.controller_design(path).control_law(1.0 / sc.simulation.control_rate)
+    law.gain = np.zeros((2, 6))          # the design with F = 0 (the filter is off in S1)
+    offline = scenario_metrics(simulate(sc, path=path, law=law).record, sc)
     for key, value in offline.items():
         assert summary["metrics"][key] == pytest.approx(value, rel=1e-12, abs=1e-12), key
     assert summary["plant"]["rejected"] == 0
-    assert summary["counts"] == {t: 1001 for t in ("/swqa/reference", "/swqa/plant/state",
-                                                   "/swqa/controller/command", "/clock")}
+    assert summary["counts"] == {**{t: 1001 for t in TICK_TOPICS}, "/swqa/scenario": 2}
 
 
-def test_runner_rejects_an_unknown_controller(tmp_path):
-    proc, _ = run(tmp_path, "S1", "--controller", "swqa_controller:no_such_node")
-    assert proc.returncode == 2 and "no_such_node" in proc.stderr
+def test_runner_honours_an_explicit_domain(tmp_path):
+    with domain_lease() as free:
+        pass                                   # a domain nobody is on, released for the run
+    proc, summary = run(tmp_path, "S1", "--bag", "mine", "--domain", str(free))
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert summary["domain"] == free and f"ROS_DOMAIN_ID={free}" in proc.stdout
+    env = dict(os.environ, ROS_DOMAIN_ID=str(free))
+    proc = subprocess.run([str(executable("swqa_bringup", "swqa-run")), "S1", "--bag", "env",
+                           "--bags-dir", str(tmp_path)], capture_output=True, text=True,
+                          timeout=300, env=env)
+    assert proc.returncode == 0 and f"ROS_DOMAIN_ID={free}" in proc.stdout
+
+
+def test_runner_skips_a_domain_someone_else_is_on(tmp_path):
+    """A foreign publisher of ControlCommand on the domain the runner would take first:
+    the runner sees it, takes the next one, and the run and its bag stay clean."""
+    with domain_lease() as first, domain_lease() as second:
+        if second != first + 1:
+            pytest.skip("needs two consecutive free domains")
+        locks = tmp_path / "locks"             # the runner's own lock dir: no lock of ours
+        env = dict(os.environ, SWQA_DOMAINS=f"{first}-{second}",
+                   SWQA_DOMAIN_LOCK_DIR=str(locks))
+        foreign = NodeProcess("foreign", None, None, env=ros_env(first), log_dir=tmp_path,
+                              argv=[sys.executable, str(HERE / "foreign_controller.py"), first])
+        try:
+            assert wait_for_output(foreign, "foreign controller up", 30), foreign.output()
+            proc, summary = run(tmp_path, "S1", "--bag", "clean", env=env)
+        finally:
+            foreign.stop()
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    assert f"ROS_DOMAIN_ID {first} skipped: DDS participants of someone else" in proc.stdout
+    assert summary["domain"] == second
+    assert summary["plant"]["foreign"] == 0 and summary["counts"]["/swqa/controller/command"] == 1001

@@ -19,7 +19,7 @@ path:
   pitch_rate: paper              # paper (dTheta/dt := dGamma/dt) | exact
 design:
   abar: printed                  # printed (V.2) | paper | jacobian
-  check_model: jacobian          # model of the (IV.4) check: paper | jacobian
+  check_model: auto              # (IV.4) check: auto (jacobian for printed, else abar) | paper | jacobian
   j: 10
   Q0: [1, 1, 1, 1, 2, 2]         # diagonal of Q0 (V.3)
   R: [0.05, 1]                   # diagonal of R (V.3)

@@ -19,5 +19,6 @@ setup(
     entry_points={"console_scripts": [
         "recorder = swqa_bag.recorder_node:main",
         "player = swqa_bag.player_node:main",
+        "swqa-bag = swqa_bag.cli:main",
     ]},
 )

@@ -12,6 +12,7 @@ after every message, a no-op while the chunk is still being built in memory), at
 up to its last complete chunk; only the open chunk is lost.
 """
 
+import os
 from pathlib import Path
 
 import yaml
@@ -20,7 +21,8 @@ from mcap.writer import CompressionType, Writer
 
 from .definitions import message_definition, type_hash
 
-__all__ = ["BagWriter", "qos_profile_dict", "COMPRESSIONS"]
+__all__ = ["BagWriter", "qos_profile_dict", "rosbag2_metadata", "serialized_metadata",
+           "write_metadata_yaml", "COMPRESSIONS"]
 
 COMPRESSIONS = {"none": CompressionType.NONE, "lz4": CompressionType.LZ4,
                 "zstd": CompressionType.ZSTD}
@@ -45,6 +47,56 @@ def qos_profile_dict(qos):
         "liveliness_lease_duration": duration(qos.liveliness_lease_duration),
         "avoid_ros_namespace_conventions": bool(qos.avoid_ros_namespace_conventions),
     }
+
+
+def rosbag2_metadata(file_name, topics, first_ns, last_ns, custom_data=None):
+    """The rosbag2 metadata (version 9) of a one-file bag, as metadata.yaml holds it.
+
+    ``topics``: topic -> {"type", "qos" (list of qos_profile_dict), "hash", "count"};
+    ``first_ns``/``last_ns``: the first and last log times (None: no message).
+    """
+    start = first_ns or 0
+    duration = (last_ns - first_ns) if first_ns is not None else 0
+    count = sum(e["count"] for e in topics.values())
+    return {"rosbag2_bagfile_information": {
+        "version": 9,
+        "storage_identifier": "mcap",
+        "relative_file_paths": [file_name],
+        "duration": {"nanoseconds": duration},
+        "starting_time": {"nanoseconds_since_epoch": start},
+        "message_count": count,
+        "topics_with_message_count": [
+            {"topic_metadata": {"name": topic, "type": e["type"],
+                                "serialization_format": "cdr",
+                                "offered_qos_profiles": e["qos"],
+                                "type_description_hash": e["hash"]},
+             "message_count": e["count"]}
+            for topic, e in topics.items()],
+        "compression_format": "",
+        "compression_mode": "",
+        "files": [{"path": file_name,
+                   "starting_time": {"nanoseconds_since_epoch": start},
+                   "duration": {"nanoseconds": duration},
+                   "message_count": count}],
+        "custom_data": dict(custom_data or {}) or None,
+        "ros_distro": "jazzy",
+    }}
+
+
+def serialized_metadata(meta):
+    """The ``rosbag2`` MCAP metadata record's content for ``meta`` (rosbag2_metadata)."""
+    return {"serialized_metadata": yaml.safe_dump(meta["rosbag2_bagfile_information"],
+                                                  sort_keys=False)}
+
+
+def write_metadata_yaml(bag_dir, meta):
+    """Write ``<bag_dir>/metadata.yaml`` (``meta``: rosbag2_metadata) in one step: a
+    temporary file renamed over it, so a reader never sees half of it."""
+    path = Path(bag_dir) / "metadata.yaml"
+    tmp = path.with_name(".metadata.yaml.tmp")
+    tmp.write_text(yaml.safe_dump(meta, sort_keys=False))
+    os.replace(tmp, path)
+    return path
 
 
 class BagWriter:
@@ -108,41 +160,16 @@ class BagWriter:
 
     def metadata(self):
         """The rosbag2 metadata (version 9) of what was written so far."""
-        start = self.first_ns or 0
-        duration = (self.last_ns - self.first_ns) if self.first_ns is not None else 0
-        count = sum(e["count"] for e in self.topics.values())
-        return {"rosbag2_bagfile_information": {
-            "version": 9,
-            "storage_identifier": "mcap",
-            "relative_file_paths": [self.file_name],
-            "duration": {"nanoseconds": duration},
-            "starting_time": {"nanoseconds_since_epoch": start},
-            "message_count": count,
-            "topics_with_message_count": [
-                {"topic_metadata": {"name": topic, "type": e["type"],
-                                    "serialization_format": "cdr",
-                                    "offered_qos_profiles": e["qos"],
-                                    "type_description_hash": e["hash"]},
-                 "message_count": e["count"]}
-                for topic, e in self.topics.items()],
-            "compression_format": "",
-            "compression_mode": "",
-            "files": [{"path": self.file_name,
-                       "starting_time": {"nanoseconds_since_epoch": start},
-                       "duration": {"nanoseconds": duration},
-                       "message_count": count}],
-            "custom_data": dict(self.custom_data) or None,
-            "ros_distro": "jazzy",
-        }}
+        return rosbag2_metadata(self.file_name, self.topics, self.first_ns, self.last_ns,
+                                self.custom_data)
 
     def close(self):
         """Write the summary, the rosbag2 metadata record and metadata.yaml."""
         if self.closed:
             return
         meta = self.metadata()
-        text = yaml.safe_dump(meta["rosbag2_bagfile_information"], sort_keys=False)
-        self._writer.add_metadata("rosbag2", {"serialized_metadata": text})
+        self._writer.add_metadata("rosbag2", serialized_metadata(meta))
         self._writer.finish()
         self._stream.close()
-        (self.bag_dir / "metadata.yaml").write_text(yaml.safe_dump(meta, sort_keys=False))
+        write_metadata_yaml(self.bag_dir, meta)
         self.closed = True

@@ -10,6 +10,10 @@ topic but /clock), ``remap`` renames (``["/from:=/to"]``), ``clock`` also plays 
 /clock. Before the first message the player waits for ``min_subscribers`` subscribers on
 every played topic (at most ``wait_timeout`` seconds). Each topic is offered with the QoS
 the bag recorded for it. At the end it prints a report and exits 0.
+
+A bag that cannot be read stops the player at start: exit 2 and one line naming the file
+and the problem. A truncated or damaged one (its recorder killed, say) is played up to
+its last complete chunk, after a warning saying how much of it was recovered.
 """
 
 import json
@@ -20,7 +24,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from swqa_bag.bag_reader import read_raw
+from swqa_bag.bag_reader import BagError, read_raw
 from swqa_bag.recorder_node import message_class
 from swqa_core.errors import ParameterError
 from swqa_graph.parameters import declare
@@ -71,8 +75,11 @@ class PlayerNode(Node):
             renames[src] = dst
         try:
             self.contents = read_raw(bag)
-        except (OSError, ValueError) as exc:
-            raise ParameterError(f"parameter bag: cannot read {bag}: {exc}") from None
+        except BagError as exc:            # names the file and the problem
+            raise ParameterError(f"parameter bag: {exc}") from None
+        if self.contents.recovery:
+            self.get_logger().warning(f"bag {self.contents.file}: {self.contents.recovery}; "
+                                      "playing what was recovered")
         selected = [t for t in wanted if t] or [
             t for t in self.contents.types if t != "/clock" or self.clock]
         if self.clock and "/clock" not in selected and "/clock" in self.contents.types:
@@ -83,8 +90,13 @@ class PlayerNode(Node):
         self.publishers_ = {}
         for topic in selected:
             qos = qos_from_profiles(self.contents.qos.get(topic))
-            self.publishers_[topic] = self.create_publisher(
-                message_class(self.contents.types[topic]), renames.get(topic, topic), qos)
+            type_name = self.contents.types[topic]
+            try:
+                cls = message_class(type_name)
+            except (ImportError, AttributeError, ValueError):
+                raise ParameterError(f"parameter bag: {self.contents.file}: {topic} has type "
+                                     f"{type_name!r}, not an installed message type") from None
+            self.publishers_[topic] = self.create_publisher(cls, renames.get(topic, topic), qos)
         self.queue = [m for m in self.contents.messages if m[0] in self.publishers_]
         self.sent = {t: 0 for t in selected}
         self.unacked = 0

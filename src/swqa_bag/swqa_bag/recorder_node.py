@@ -24,7 +24,6 @@ multiplies its throughput (bench/record.py).
 
 import importlib
 import json
-import signal
 import time
 
 import rclpy
@@ -39,7 +38,7 @@ from swqa_core.version import project_version
 from swqa_graph import topics
 from swqa_graph.cdr import CdrCodec, MalformedMessage
 from swqa_graph.parameters import declare, reject_undeclared
-from swqa_graph.spin import run_node
+from swqa_graph.spin import run_node, stop_requested
 
 # Types whose messages carry a ``sequence`` (one per tick): the recorder checks each
 # topic of these for gaps as it records.
@@ -142,15 +141,14 @@ class RecorderNode(Node):
             if codec is None:
                 return
             try:
-                msg = codec.decode(data)
+                if is_scenario:
+                    text = codec.decode(data).data
+                    if text not in self.scenarios:
+                        self.scenarios.append(text)
+                elif type_name in _SEQUENCED:
+                    self._check_sequence(topic, codec.field(data, "sequence"))
             except MalformedMessage as exc:
                 self.get_logger().warning(f"{topic}: a message that is not {type_name}: {exc}")
-                return
-            if is_scenario:
-                if msg.data not in self.scenarios:
-                    self.scenarios.append(msg.data)
-            elif type_name in _SEQUENCED:
-                self._check_sequence(topic, msg.sequence)
         return on_message
 
     def take_pending(self):
@@ -213,14 +211,7 @@ class RecorderNode(Node):
 
 def record_until_signal(node, executor):
     """Record until SIGINT/SIGTERM, drain, close the bag, print the report."""
-    stop = {"signal": None}
-
-    def on_signal(signum, _frame):
-        stop["signal"] = signum
-
-    signal.signal(signal.SIGINT, on_signal)
-    signal.signal(signal.SIGTERM, on_signal)
-    while stop["signal"] is None and rclpy.ok():
+    while not stop_requested() and rclpy.ok():
         executor.spin_once(timeout_sec=0.05)
         while node.take_pending():
             pass
@@ -239,8 +230,7 @@ def record_until_signal(node, executor):
 
 def main(args=None):
     raise SystemExit(run_node(RecorderNode, args=args, name="recorder",
-                              body=record_until_signal, executor_class=SingleThreadedExecutor,
-                              ros_signal_handlers=False))
+                              body=record_until_signal, executor_class=SingleThreadedExecutor))
 
 
 if __name__ == "__main__":

@@ -56,12 +56,14 @@ def bag_scenario(contents, sets=(), scenario=None):
     return load_scenario(mapping, sets=sets)
 
 
-def flight_record(contents, actuators):
-    """FlightRecord of a bag of the graph: true states 0..n, their references, the commands.
+def flight_record(contents, scenario):
+    """FlightRecord of a bag of the graph: true states 0..n, their references, the commands
+    and the plant models' series, as the offline simulator records them.
 
-    The thrust of sample i < n is the one the plant applied over period i (PlantState
-    i+1); the last is the answering command after ``actuators``' limits, as in the
-    offline record.
+    The thrust of sample i < n is the one the plant held over period i (PlantState i+1);
+    the last is the answering command after the actuator limits. With an actuator model,
+    commanded thrust (the commands) and actual thrust (PlantState.actual_thrust; at t_0
+    the first held thrust) come too; with wind, the wind at each sample.
     """
     states = {m.sequence: m for m in contents.messages.get(names.PLANT_STATE, [])}
     refs = {m.sequence: m for m in contents.messages.get(names.REFERENCE, [])}
@@ -75,11 +77,19 @@ def flight_record(contents, actuators):
     thrust = [states[s + 1].thrust for s in seqs[:-1]]
     moment = [states[s + 1].pitch_moment for s in seqs[:-1]]
     last = cmds.get(n)
-    t_last, m_last = (actuators.apply(last.thrust, last.pitch_moment)[:2] if last is not None
-                      else (np.nan, np.nan))
+    t_last, m_last = (scenario.actuators.apply(last.thrust, last.pitch_moment)[:2]
+                      if last is not None else (np.nan, np.nan))
+    modelled = not scenario.actuators.ideal
+    if modelled and len(cmds) < n + 1:
+        raise ValueError(f"bag {contents.path}: commands missing ({len(cmds)} of {n + 1})")
     return FlightRecord(
         t=np.array([m.t for m in st]),
         state=np.array([[m.x, m.z, m.x_dot, m.z_dot, m.pitch, m.pitch_rate] for m in st]),
         ref={f: np.array([getattr(refs[s], MESSAGE_FIELDS[f]) for s in seqs])
              for f in REF_FIELDS},
-        thrust=np.array(thrust + [t_last]), moment=np.array(moment + [m_last]))
+        thrust=np.array(thrust + [t_last]), moment=np.array(moment + [m_last]),
+        wind=(np.array([[m.wind_x, m.wind_z] for m in st]) if scenario.wind.active else None),
+        commanded_thrust=(np.array([cmds[s].thrust for s in seqs]) if modelled else None),
+        actual_thrust=(np.array([st[1].thrust] + [m.actual_thrust for m in st[1:]])
+                       if modelled else None),
+        alpha=np.array([m.angle_of_attack for m in st]))

@@ -30,28 +30,39 @@ from swqa_graph import topics
 from swqa_graph.exit_codes import ExitCode
 from swqa_graph.processes import NodeProcess, domain_lease, ros_env
 
-__all__ = ["main", "compare_commands", "COMMAND_FIELDS"]
+__all__ = ["main", "compare_commands", "command_values", "COMMAND_FIELDS"]
 
-COMMAND_FIELDS = ("thrust", "pitch_moment", "trim_thrust", "trim_pitch_moment",
-                  "feedback_thrust", "feedback_pitch_moment", "rejection_thrust",
-                  "rejection_pitch_moment")
+COMMAND_FIELDS = ("thrust", "pitch_moment")
+
+
+def command_values(cmd):
+    """{field: value} of a ControlCommand: the totals, and each named part's thrust and
+    pitch moment (``trim_thrust``, ``feedback_pitch_moment``, ...)."""
+    values = {name: getattr(cmd, name) for name in COMMAND_FIELDS}
+    for i, part in enumerate(p for p in cmd.part_names.split(",") if p):
+        values[f"{part}_thrust"] = cmd.part_thrust[i]
+        values[f"{part}_pitch_moment"] = cmd.part_pitch_moment[i]
+    return values
 
 
 def compare_commands(recorded, replayed, times, tolerance):
-    """Per field: largest |difference| and the first time [s] it exceeds ``tolerance``.
+    """Per field (command_values): largest |difference| and the first time [s] it exceeds
+    ``tolerance``; a field that only one side has counts as an infinite difference.
 
     ``recorded``/``replayed`` map sequence -> command; ``times`` sequence -> t [s].
     """
     report = {"missing": sorted(set(recorded) - set(replayed)),
               "extra": sorted(set(replayed) - set(recorded)), "fields": {}}
-    for name in COMMAND_FIELDS:
-        worst, first = 0.0, None
-        for seq in sorted(set(recorded) & set(replayed)):
-            diff = abs(getattr(replayed[seq], name) - getattr(recorded[seq], name))
-            worst = max(worst, diff)
-            if diff > tolerance and first is None:
-                first = times.get(seq)
-        report["fields"][name] = {"max_abs_diff": worst, "first_exceeds_at": first}
+    for seq in sorted(set(recorded) & set(replayed)):
+        ours, theirs = command_values(replayed[seq]), command_values(recorded[seq])
+        for name in list(theirs) + [n for n in ours if n not in theirs]:
+            diff = (abs(ours[name] - theirs[name]) if name in ours and name in theirs
+                    else float("inf"))
+            field = report["fields"].setdefault(name, {"max_abs_diff": 0.0,
+                                                       "first_exceeds_at": None})
+            field["max_abs_diff"] = max(field["max_abs_diff"], diff)
+            if diff > tolerance and field["first_exceeds_at"] is None:
+                field["first_exceeds_at"] = times.get(seq)
     report["ok"] = (not report["missing"] and not report["extra"]
                     and all(f["first_exceeds_at"] is None for f in report["fields"].values()))
     return report

@@ -47,7 +47,7 @@ def load_flight(bag, scenario_spec=None):
     scenario = bag_scenario(contents, scenario=scenario_spec)
     name = scenario.name
     model = scenario.model()
-    record = flight_record(contents, scenario.actuators)
+    record = flight_record(contents, scenario)
     metrics = scenario_metrics(record, scenario)
     states = sorted(contents.messages[topics.PLANT_STATE], key=lambda m: m.sequence)
     commands = {m.sequence: m for m in contents.messages.get(topics.COMMAND, [])}

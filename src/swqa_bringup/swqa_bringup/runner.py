@@ -139,7 +139,7 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
         contents, [t for t in names.TICK_TOPICS if t in recorded], sim.control_steps,
         sim.control_rate)
     try:
-        record = flight_record(contents, scenario.actuators)
+        record = flight_record(contents, scenario)
     except ValueError as exc:
         result.failures.append(str(exc))
         return result

@@ -1,12 +1,17 @@
-"""controller_node: LQ state feedback plus Beard-Jones filter, one step per control tick.
+"""controller_node: the scenario's control law, one step per control tick.
 
-At start-up the node designs the gains from its scenario (on the design model,
-``design.aircraft``) and refuses to start (exit 2, naming k) when the stability condition
-(IV.4) fails. It then steps the swqa_core ControlLaw once for each tick n, when it holds
-both the MeasuredState and the ReferenceState of tick n, and publishes the ControlCommand
-answering that state and a ControllerStatus. The tick spacing is the scenario's control
-rate: a state off that grid, or non-finite, is rejected (counted, logged, not answered).
-It keeps no ROS time: every time it uses comes in the messages.
+The law is the scenario's ``controller.law`` (swqa_core control.make_controller): ``lq``,
+the paper's LQ state feedback plus Beard-Jones filter (the default), ``trim`` (open-loop
+trim), or the autopilot-style baselines ``px4`` and ``ardupilot``. For ``lq`` the node
+designs the gains at start-up on the design model (``design.aircraft``) and refuses to
+start (exit 2, naming k) when the stability condition (IV.4) fails.
+
+It steps the law once for each tick n, when it holds both the MeasuredState and the
+ReferenceState of tick n, and publishes the ControlCommand answering that state (total
+and named parts) and a ControllerStatus (law, phase, compute time; the LQ law's or the
+baselines' diagnostics). The tick spacing is the scenario's control rate: a state off
+that grid, or non-finite, is rejected (counted, logged, not answered). It keeps no ROS
+time: every time it uses comes in the messages.
 """
 
 import math
@@ -15,6 +20,7 @@ import time
 from rclpy.node import Node
 from swqa_msgs.msg import ControlCommand, ControllerStatus, MeasuredState, ReferenceState
 
+from swqa_core.control.factory import make_controller
 from swqa_graph import topics
 from swqa_graph.conversions import (command_cdr, decode_measured_state, decode_or_reject,
                                     decode_reference, msg_to_reference, msg_to_state,
@@ -27,14 +33,15 @@ from swqa_graph.spin import main_wrapper
 class ControllerNode(Node):
     def __init__(self):
         super().__init__("swqa_controller")
-        self.scenario = declare_scenario(self)
+        self.scenario = sc = declare_scenario(self)
         enforce = declare(self, "enforce_stability", True,
-                          "refuse to start when the stability condition (IV.4) fails")
+                          "lq: refuse to start when the stability condition (IV.4) fails")
         reject_undeclared(self)
-        sc = self.scenario
         self.sim = sc.simulation
-        self.design = sc.controller_design(enforce=bool(enforce))
-        self.law = self.design.control_law(1.0 / self.sim.control_rate)
+        self.law_name = sc.controller.law
+        self.design = (sc.controller_design(enforce=enforce) if self.law_name == "lq"
+                       else None)
+        self.law = make_controller(sc, 1.0 / self.sim.control_rate, design=self.design)
         self.states = {}
         self.references = {}
         self.next_tick = 0
@@ -47,12 +54,15 @@ class ControllerNode(Node):
         self.create_subscription(ReferenceState, topics.REFERENCE, self.on_reference,
                                  topics.DATA_QOS, raw=True)
         announce_scenario(self, sc)
-        m = self.design.margins
-        self.get_logger().info(
-            f"scenario {sc.name}: A-bar {sc.design.abar}, check model {self.design.check_model},"
-            f" min lambda_k* (k=1..N) {m[1:].min():.4f}, Beard-Jones "
-            f"{'on' if sc.filter.enabled else 'off'}, {self.sim.control_rate:g} Hz; QoS "
-            f"{topics.describe_qos(topics.DATA_QOS)}")
+        if self.design is not None:
+            m = self.design.margins
+            law = (f"lq: A-bar {sc.design.abar}, check model {self.design.check_model}, min "
+                   f"lambda_k* (k=1..N) {m[1:].min():.4f}, Beard-Jones "
+                   f"{'on' if sc.filter.enabled else 'off'}")
+        else:
+            law = self.law_name
+        self.get_logger().info(f"scenario {sc.name}: {law}, {self.sim.control_rate:g} Hz; "
+                               f"QoS {topics.describe_qos(topics.DATA_QOS)}")
 
     def _reject(self, reason):
         self.rejected += 1
@@ -84,6 +94,11 @@ class ControllerNode(Node):
             self.references[msg.sequence] = msg
         self._try_step()
 
+    def _margin(self, cmd):
+        """lambda_k* of the model covering the command's interval (lq only)."""
+        margins = self.design.margins
+        return margins[min(cmd.interval + 1, len(margins) - 1)]
+
     def _try_step(self):
         # Answer the newest state whose reference is here; older unanswered states are
         # superseded (realtime mode after a late period).
@@ -94,13 +109,11 @@ class ControllerNode(Node):
         state_msg = self.states[n]
         ref = msg_to_reference(self.references[n])
         started = time.perf_counter()
-        out = self.law.step(state_msg.t, msg_to_state(state_msg), ref)
+        cmd = self.law.step(state_msg.t, msg_to_state(state_msg), ref)
         elapsed = time.perf_counter() - started
-        self.command_pub.publish(command_cdr(out, n, state_msg.t))
-        self.status_pub.publish(status_cdr(
-            out, n, state_msg.t, self.design.margins[min(out.interval + 1,
-                                                         len(self.design.margins) - 1)],
-            elapsed))
+        self.command_pub.publish(command_cdr(cmd, n, state_msg.t))
+        margin = self._margin(cmd) if self.design is not None else 0.0
+        self.status_pub.publish(status_cdr(cmd, n, state_msg.t, self.law_name, elapsed, margin))
         self.next_tick = n + 1
         self.states = {k: v for k, v in self.states.items() if k > n}
         self.references = {k: v for k, v in self.references.items() if k > n}

@@ -52,7 +52,8 @@ class TrimController(Node):
             return
         state, ref = self.states.pop(n), self.references.pop(n)
         cmd = ControlCommand(sequence=n, thrust=ref.thrust, pitch_moment=ref.pitch_moment,
-                             trim_thrust=ref.thrust, trim_pitch_moment=ref.pitch_moment)
+                             part_names="trim")
+        cmd.part_thrust[0], cmd.part_pitch_moment[0] = ref.thrust, ref.pitch_moment
         cmd.header.stamp = state.header.stamp
         cmd.header.frame_id = "body"
         self.pub.publish(cmd)

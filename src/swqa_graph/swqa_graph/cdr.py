@@ -131,13 +131,26 @@ class CdrCodec:
 
     def decode(self, data):
         """The Record of CDR ``data``; MalformedMessage if it is not one."""
+        return self.Record._make(self._decode(data, len(self._paths)))
+
+    def field(self, data, name):
+        """The value of the leaf ``name`` (a Record field name, e.g. ``sequence``) of CDR
+        ``data``, decoding only as far as that field (the recorder's check of sequence
+        numbers reads it from every message)."""
+        index = self.Record._fields.index(name)
+        return self._decode(data, index + 1)[index]
+
+    def _decode(self, data, count):
+        """The values of the first ``count`` leaves (the others None)."""
         if len(data) < 4 or data[:2] != b"\x00\x01":
             raise MalformedMessage(f"{self.msg_class.__name__}: not little-endian plain CDR")
-        values = [None] * len(self.Record._fields)
+        values = [None] * len(self._paths)
         offset = 0
         try:
             for kind, body in self._segments:
                 if kind == "string":
+                    if body >= count:
+                        break
                     offset += -offset % 4
                     (length,) = _UINT32.unpack_from(data, 4 + offset)
                     start = 4 + offset + 4
@@ -148,19 +161,18 @@ class CdrCodec:
                     values[body] = raw[:-1].decode("utf-8")
                     offset += 4 + length
                 else:
+                    if body[0][0] >= count:
+                        break
                     unpacker = self._struct(body, offset)
                     flat = unpacker.unpack_from(data, 4 + offset)
                     offset += unpacker.size
                     pos = 0
-                    for index, _, _, count in body:
-                        if count > 1:
-                            values[index] = flat[pos:pos + count]
-                        else:
-                            values[index] = flat[pos]
-                        pos += count
+                    for index, _, _, n in body:
+                        values[index] = flat[pos:pos + n] if n > 1 else flat[pos]
+                        pos += n
         except (struct.error, UnicodeDecodeError) as exc:
             raise MalformedMessage(f"{self.msg_class.__name__}: {exc}") from None
-        return self.Record._make(values)
+        return values
 
     # -- rclpy message objects --------------------------------------------------------
     def to_msg(self, record):

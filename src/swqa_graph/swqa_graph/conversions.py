@@ -8,11 +8,15 @@ step. A decoded message is a Record with the message's top-level field names, so
 ``*_to_msg`` functions build the rclpy messages of the same values, for tests and tools.
 """
 
+import math
+
 from builtin_interfaces.msg import Time
 from swqa_msgs.msg import (ControlCommand, ControllerStatus, MeasuredState, PlantState,
                            ReferenceState)
 
+from swqa_core.control.lq_bj import LQDetails
 from swqa_core.design.reference import MESSAGE_FIELDS, ReferenceSample
+from swqa_core.sim.plant import PeriodReport
 from swqa_graph.cdr import CdrCodec, MalformedMessage
 
 __all__ = ["stamp", "reference_to_msg", "msg_to_reference", "plant_state_to_msg",
@@ -77,20 +81,29 @@ def msg_to_reference(msg):
     return ReferenceSample(**{attr: getattr(msg, fld) for attr, fld in MESSAGE_FIELDS.items()})
 
 
-def plant_state_record(sequence, t, state, air, applied, disturbance, health):
-    """PlantState Record of tick ``sequence``; ``air`` an AeroSample, ``applied`` (F, Tq)
-    held over the period that ended at t, ``disturbance`` (dx, dz), ``health`` a dict of
-    counters."""
+def plant_state_record(sequence, t, state, air, wind, period, disturbance, health):
+    """PlantState Record of tick ``sequence``: ``air`` the AeroSample in ``wind`` (wx, wz)
+    at t, ``period`` the PeriodReport of the period that ended at t (None at tick 0),
+    ``disturbance`` (dx, dz), ``health`` a dict of counters."""
     x, z, x_dot, z_dot, pitch, pitch_rate = (float(v) for v in state)
+    p = period if period is not None else _NO_PERIOD
     return PLANT_STATE_CODEC.Record(
         **_header(t, "earth"), sequence=sequence, t=t, x=x, z=z, x_dot=x_dot, z_dot=z_dot,
         pitch=pitch, pitch_rate=pitch_rate, airspeed=air.speed,
         flight_path_angle=air.flight_path, angle_of_attack=air.alpha, lift=air.lift,
-        drag=air.drag, aero_moment=air.moment, thrust=applied[0], pitch_moment=applied[1],
+        drag=air.drag, aero_moment=air.moment, wind_x=wind[0], wind_z=wind[1],
+        thrust=p.thrust, pitch_moment=p.moment, commanded_thrust=p.commanded_thrust,
+        commanded_pitch_moment=p.commanded_moment, actual_thrust=p.actual_thrust,
+        actual_pitch_moment=p.actual_moment,
         disturbance_x=disturbance[0], disturbance_z=disturbance[1],
         commands_rejected=health["rejected"], commands_foreign=health["foreign"],
-        commands_late=health["late"],
-        command_stale=health["stale"], actuator_limited=health["limited"])
+        commands_late=health["late"], command_stale=health["stale"],
+        thrust_clipped=p.thrust_clipped, moment_clipped=p.moment_clipped,
+        thrust_rate_limited=p.thrust_rate_limited, moment_rate_limited=p.moment_rate_limited)
+
+
+# Tick 0 follows no period: no command held yet.
+_NO_PERIOD = PeriodReport(0.0, 0.0, False, 0.0, 0.0, 0.0, 0.0, False, False, False, False)
 
 
 def plant_state_cdr(*args):
@@ -124,27 +137,42 @@ def msg_to_state(msg):
     return (msg.x, msg.z, msg.x_dot, msg.z_dot, msg.pitch, msg.pitch_rate)
 
 
-def command_record(out, sequence, t):
-    """ControlCommand Record of a swqa_core ControlOutput answering state ``sequence``."""
+def _parts(cmd):
+    names = [name for name, _, _ in cmd.parts]
+    if len(names) > ControlCommand.MAX_PARTS:
+        raise ValueError(f"a command has at most {ControlCommand.MAX_PARTS} parts, got {names}")
+    pad = (0.0,) * (ControlCommand.MAX_PARTS - len(names))
+    return (",".join(names), tuple(float(f) for _, f, _ in cmd.parts) + pad,
+            tuple(float(m) for _, _, m in cmd.parts) + pad)
+
+
+def command_record(cmd, sequence, t):
+    """ControlCommand Record of a swqa_core Command answering measured state ``sequence``."""
+    names, thrusts, moments = _parts(cmd)
     return COMMAND_CODEC.Record(
-        **_header(t, "body"), sequence=sequence, thrust=out.thrust,
-        pitch_moment=out.moment, trim_thrust=out.trim[0], trim_pitch_moment=out.trim[1],
-        feedback_thrust=float(out.feedback[0]), feedback_pitch_moment=float(out.feedback[1]),
-        rejection_thrust=float(out.rejection[0]),
-        rejection_pitch_moment=float(out.rejection[1]))
+        **_header(t, "body"), sequence=sequence, thrust=cmd.thrust, pitch_moment=cmd.moment,
+        part_names=names, part_thrust=thrusts, part_pitch_moment=moments)
 
 
-def command_cdr(out, sequence, t):
-    return COMMAND_CODEC.encode(command_record(out, sequence, t))
+def command_cdr(cmd, sequence, t):
+    return COMMAND_CODEC.encode(command_record(cmd, sequence, t))
 
 
-def status_record(out, sequence, t, margin, compute_time):
+def status_record(cmd, sequence, t, law, compute_time, margin=0.0):
+    """ControllerStatus Record of a Command: what every law has, the LQ law's diagnostics
+    (LQDetails) or a baseline's (BaselineDetails) where the command has them."""
+    d = cmd.details
+    lq = isinstance(d, LQDetails)
+    zeros = (0.0,) * 6
     return STATUS_CODEC.Record(
-        **_header(t, ""), sequence=sequence,
-        incremental_state=tuple(float(v) for v in out.x),
-        filter_state=tuple(float(v) for v in out.filter_state), interval=out.interval,
-        stability_margin=float(margin), compute_time=float(compute_time))
+        **_header(t, ""), sequence=sequence, law=law, phase=cmd.phase,
+        event=getattr(d, "event", ""), compute_time=float(compute_time),
+        incremental_state=tuple(float(v) for v in d.x) if lq else zeros,
+        filter_state=tuple(float(v) for v in d.filter_state) if lq else zeros,
+        interval=d.interval if lq else 0, stability_margin=float(margin) if lq else 0.0,
+        pitch_setpoint=float(getattr(d, "pitch_setpoint", math.nan)),
+        climb_setpoint=float(getattr(d, "climb_setpoint", math.nan)))
 
 
-def status_cdr(*args):
-    return STATUS_CODEC.encode(status_record(*args))
+def status_cdr(*args, **kwargs):
+    return STATUS_CODEC.encode(status_record(*args, **kwargs))

@@ -19,7 +19,16 @@ from pathlib import Path
 __all__ = ["domain_lease", "participant_ports", "DomainBusy", "DOMAINS", "port_range"]
 
 _LOCK_DIR = Path(os.environ.get("SWQA_DOMAIN_LOCK_DIR", "/tmp/swqa_sil_domains"))
-DOMAINS = range(11, 101)         # the ones a run leases; 0 (everyone's default) is never used
+
+
+def _domains():
+    """The domains a run leases: SWQA_DOMAINS="first-last", else 11..100 (0, everyone's
+    default, is never leased)."""
+    first, _, last = os.environ.get("SWQA_DOMAINS", "11-100").partition("-")
+    return range(int(first), int(last or first) + 1)
+
+
+DOMAINS = _domains()
 _PORT_BASE, _DOMAIN_GAIN, _PORTS_PER_DOMAIN = 7400, 250, 250
 
 
@@ -66,8 +75,8 @@ def domain_lease(domain=None, report=None):
 
     ``domain`` given (``--domain``, an explicit ROS_DOMAIN_ID): that one is used, even if
     someone is on it (the user chose it, perhaps to watch), unless another run of ours
-    holds it (DomainBusy). Otherwise the first domain of DOMAINS, starting from one
-    derived from the pid, that no run of ours holds and no participant uses.
+    holds it (DomainBusy). Otherwise the first domain of DOMAINS, in order, that no run
+    of ours holds and no participant uses.
     ``report(text)`` hears about each domain skipped and why.
     """
     if domain is not None:
@@ -79,9 +88,7 @@ def domain_lease(domain=None, report=None):
         finally:
             handle.close()
         return
-    start = os.getpid() % len(DOMAINS)
-    for i in range(len(DOMAINS)):
-        candidate = DOMAINS[(start + i) % len(DOMAINS)]
+    for candidate in DOMAINS:
         handle = _lock(candidate)
         if handle is None:
             continue

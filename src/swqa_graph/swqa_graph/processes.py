@@ -61,12 +61,16 @@ def resolve_executable(spec):
 
 class NodeProcess:
     """One node process with its output captured in ``log_dir/<label>.log``; ``package``
-    None runs ``name`` as a path."""
+    None runs ``name`` as a path. ``argv`` instead runs that command line as it is (a
+    script of a test, say)."""
 
-    def __init__(self, label, package, name, ros_args=(), env=None, log_dir=None):
+    def __init__(self, label, package, name, ros_args=(), env=None, log_dir=None, argv=None):
         self.label = label
-        program = executable(package, name) if package is not None else Path(name)
-        self.cmd = [str(program), "--ros-args", *ros_args]
+        if argv is not None:
+            self.cmd = [str(a) for a in argv]
+        else:
+            program = executable(package, name) if package is not None else Path(name)
+            self.cmd = [str(program), "--ros-args", *ros_args]
         log_dir = Path(log_dir or ".")
         log_dir.mkdir(parents=True, exist_ok=True)
         self.log_path = log_dir / f"{label}.log"

@@ -6,9 +6,12 @@ ping-pong here, but its ``spin()`` busy-loops and ignores signals: it is driven 
 """
 
 import os
+import signal
 import sys
+import threading
 
 import rclpy
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.signals import SignalHandlerOptions
@@ -17,7 +20,10 @@ from swqa_core.errors import SwqaError
 from swqa_graph.exit_codes import ExitCode
 from swqa_graph.processes import project_dds_profile
 
-__all__ = ["run_node", "spin_until_finished", "main_wrapper", "use_project_dds_profile"]
+__all__ = ["run_node", "spin_until_finished", "stop_requested", "main_wrapper",
+           "use_project_dds_profile"]
+
+FLUSH_TIMEOUT = 2.0   # [s] longest wait for the readers' acknowledgements at the end
 
 
 def use_project_dds_profile():
@@ -28,25 +34,41 @@ def use_project_dds_profile():
         os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = path
 
 
+_STOP = threading.Event()
+
+
+def stop_requested():
+    """True once SIGINT or SIGTERM arrived: bodies end their loop, the node then flushes
+    its publishers and exits cleanly."""
+    return _STOP.is_set()
+
+
+def _on_signal(signum, frame):
+    _STOP.set()
+
+
 def spin_until_finished(node, executor):
-    """The default body: spin until shutdown or ``node.finished``; ``node.exit_code``."""
-    while rclpy.ok() and not getattr(node, "finished", False):
+    """The default body: spin until a stop signal, shutdown or ``node.finished``;
+    ``node.exit_code``."""
+    while rclpy.ok() and not _STOP.is_set() and not getattr(node, "finished", False):
         executor.spin_once(timeout_sec=0.05)
     return getattr(node, "exit_code", 0)
 
 
 def run_node(factory, args=None, name="node", body=spin_until_finished,
-             executor_class=EventsExecutor, ros_signal_handlers=True):
+             executor_class=EventsExecutor):
     """Create the node with ``factory()``, run ``body(node, executor)``; return the exit code.
 
     A SwqaError (invalid parameter, failed design) raised while creating the node is
-    printed with the parameter's name and gives exit code 2. With
-    ``ros_signal_handlers=False`` rclpy leaves SIGINT/SIGTERM to ``body``. The node's
-    ``close()``, if any, runs before it is destroyed.
+    printed with the parameter's name and gives exit code 2. SIGINT and SIGTERM set
+    ``stop_requested()`` (rclpy's own handlers would shut the context down at once, before
+    the node could flush what it published): the body ends, every publisher waits for its
+    readers' acknowledgements, the node's ``close()`` runs, then it is destroyed.
     """
     use_project_dds_profile()
-    rclpy.init(args=args, signal_handler_options=(
-        SignalHandlerOptions.ALL if ros_signal_handlers else SignalHandlerOptions.NO))
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    signal.signal(signal.SIGINT, _on_signal)
+    signal.signal(signal.SIGTERM, _on_signal)
     node = None
     code = 0
     try:
@@ -61,6 +83,7 @@ def run_node(factory, args=None, name="node", body=spin_until_finished,
         code = 0
     finally:
         if node is not None:
+            _flush_publishers(node)
             close = getattr(node, "close", None)
             if close is not None:
                 close()
@@ -69,7 +92,21 @@ def run_node(factory, args=None, name="node", body=spin_until_finished,
     return int(code)
 
 
+def _flush_publishers(node, timeout=FLUSH_TIMEOUT):
+    """Wait until every reliable reader has acknowledged what the node published: a
+    writer destroyed earlier takes its unacknowledged samples with it (the last state of
+    a run, say, which the recorder must still get). A reader that is gone or never acks
+    costs at most ``timeout`` seconds."""
+    if not rclpy.ok():
+        return
+    deadline = Duration(seconds=timeout)
+    for publisher in list(node.publishers):
+        try:
+            publisher.wait_for_all_acked(deadline)
+        except Exception:   # noqa: BLE001  a publisher being torn down: nothing to flush
+            pass
+
+
 def main_wrapper(factory, name, **options):
-    """Entry-point helper: ``sys.exit(run_node(factory, name=name, **options))``. rclpy's
-    own handlers turn SIGINT and SIGTERM into a context shutdown, which ends the loop."""
+    """Entry-point helper: ``sys.exit(run_node(factory, name=name, **options))``."""
     sys.exit(run_node(factory, name=name, **options))

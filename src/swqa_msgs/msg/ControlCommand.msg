@@ -1,18 +1,20 @@
-# Rotor command answering one PlantState: u = u-bar + u^ of (IV.1) plus the trim.
-# Published by swqa_controller/controller_node on /swqa/controller/command; consumed by
-# swqa_plant, which holds it over the next control period, and by the recorder.
+# Rotor command answering one MeasuredState: the law's total and its named parts.
+# Published by the controller on /swqa/controller/command; consumed by swqa_plant, which
+# holds it over the next control period (through its actuator model), and by the recorder.
+# The paper's law (controller.law lq) has the parts trim (F-bar, Tq-bar of (II.7)-(II.10)),
+# feedback (-F x of (IV.5)) and rejection (u^ of (IV.7)); the baselines name theirs
+# (docs/baselines.md).
+
+uint8 MAX_PARTS = 6
 
 std_msgs/Header header        # stamp: sim time of the state answered; frame_id: "body"
-uint64 sequence               # [-] sequence number of the PlantState this command answers
+uint64 sequence               # [-] sequence number of the MeasuredState this command answers
 
 # Total command
-float64 thrust                # [N] F = F-bar + f, total rotor thrust along body X
-float64 pitch_moment          # [N m] Tq = Tq-bar + tau_q
+float64 thrust                # [N] F, total rotor thrust along the body X axis
+float64 pitch_moment          # [N m] Tq, rotor pitching moment
 
-# Parts of the command: thrust [N] / pitch moment [N m]
-float64 trim_thrust           # [N] F-bar (II.7)
-float64 trim_pitch_moment     # [N m] Tq-bar (II.10)
-float64 feedback_thrust       # [N] first row of -F x (IV.5)
-float64 feedback_pitch_moment # [N m] second row of -F x
-float64 rejection_thrust      # [N] first row of u^ (IV.7); 0 without the filter
-float64 rejection_pitch_moment # [N m] second row of u^
+# Named parts, in order; they sum to the totals. Unused slots are 0.
+string part_names             # [-] comma-separated names of the parts, e.g. "trim,feedback,rejection"
+float64[6] part_thrust        # [N] the thrust of each part
+float64[6] part_pitch_moment  # [N m] the pitch moment of each part

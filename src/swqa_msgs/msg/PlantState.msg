@@ -15,17 +15,23 @@ float64 z_dot                 # [m/s] dZ/dt
 float64 pitch                 # [rad] Theta
 float64 pitch_rate            # [rad/s] dTheta/dt
 
-# Air data (still air)
+# Air data: of the air-relative velocity (dX/dt - w_x, dZ/dt - w_z), in the wind at t
 float64 airspeed              # [m/s] V
-float64 flight_path_angle     # [rad] Gamma = atan2(-dZ/dt, dX/dt)
-float64 angle_of_attack       # [rad] alpha = Theta - Gamma, wrapped to (-pi, pi]
-float64 lift                  # [N] L(V, alpha)
+float64 flight_path_angle     # [rad] Gamma_a = atan2(-(dZ/dt - w_z), dX/dt - w_x)
+float64 angle_of_attack       # [rad] alpha = Theta - Gamma_a, wrapped to (-pi, pi]
+float64 lift                  # [N] L(V, alpha) of the scenario's aerodynamics (aero.model)
 float64 drag                  # [N] D(V, alpha)
 float64 aero_moment           # [N m] M(V, alpha), about the quarter chord
+float64 wind_x                # [m/s] w_x, air-mass velocity along X at t
+float64 wind_z                # [m/s] w_z, along Z (down) at t
 
-# Input applied over the period that ended at t (after actuator limits)
-float64 thrust                # [N] F, total rotor thrust along the body X axis
-float64 pitch_moment          # [N m] Tq, rotor pitching moment
+# Input over the period that ended at t
+float64 thrust                # [N] F held over the period (after limits and rate limits)
+float64 pitch_moment          # [N m] Tq held over the period
+float64 commanded_thrust      # [N] F as the controller asked for that period
+float64 commanded_pitch_moment # [N m] Tq as asked
+float64 actual_thrust         # [N] what the body feels at t (after the actuator lag; = thrust without one)
+float64 actual_pitch_moment   # [N m]
 float64 disturbance_x         # [m/s^2] d_x added to d2X/dt2 at t
 float64 disturbance_z         # [m/s^2] d_z added to d2Z/dt2 at t
 
@@ -34,4 +40,7 @@ uint64 commands_rejected      # [-] commands refused so far (NaN/Inf, malformed 
 uint64 commands_foreign       # [-] commands ignored so far: sent by a publisher that is not the controller
 uint64 commands_late          # [-] periods that began without the answering command
 bool command_stale            # true: no valid command for longer than the timeout (failsafe)
-bool actuator_limited         # true: the limits clipped the command of the last period
+bool thrust_clipped           # true: [thrust_min, thrust_max] acted in the last period
+bool moment_clipped           # true: moment_max acted
+bool thrust_rate_limited      # true: thrust_rate_max acted
+bool moment_rate_limited      # true: moment_rate_max acted

@@ -31,10 +31,15 @@ FAILSAFES = ("hover", "hold")
 
 @dataclass(frozen=True)
 class Publisher:
-    """One publisher of the command topic: its GID (bytes) and ``namespace/node`` name."""
+    """One publisher of the command topic: its GID (bytes) and ``namespace/node`` name
+    (None while discovery has not told the node's name yet)."""
 
     gid: bytes
-    node: str
+    node: str = None
+
+    @property
+    def label(self):
+        return self.node or f"a node not yet named, GID {self.gid.hex()}"
 
 
 @dataclass
@@ -50,17 +55,20 @@ class StartGate:
 
     def check(self, counts, command_publishers, now):
         """``counts``: condition -> current count; ``command_publishers``: [Publisher]."""
+        timed_out = now - self.opened > self.timeout
         if len(command_publishers) > 1:
-            names = ", ".join(sorted(p.node for p in command_publishers))
+            if any(p.node is None for p in command_publishers) and not timed_out:
+                return "wait"           # name them first
+            names = ", ".join(sorted(p.label for p in command_publishers))
             return (f"fail: {len(command_publishers)} publishers of the command topic "
                     f"({names}); exactly one controller may command the plant")
         missing = [f"{need} {name} (have {counts.get(name, 0)})"
                    for name, need in self.expected.items() if counts.get(name, 0) < need]
         if not command_publishers:
             missing.append("a publisher of the command topic")
-        if missing:
+        if missing or any(p.node is None for p in command_publishers):
             self.complete_since = None
-            if now - self.opened > self.timeout:
+            if timed_out:
                 return "fail: graph incomplete after start_timeout: missing " + "; ".join(missing)
             return "wait"
         if self.complete_since is None:
@@ -111,11 +119,20 @@ class CommandArbiter:
         return self.control_period / self.realtime_factor
 
     def on_publishers(self, publishers):
-        """Publishers of the command topic now; the new foreign ones (to report once)."""
-        known = {self.controller.gid} | {p.gid for p in self.foreign_publishers}
-        new = [p for p in publishers if p.gid not in known]
-        self.foreign_publishers += new
-        return new
+        """Publishers of the command topic now; the foreign ones newly seen or newly named
+        (to report once each)."""
+        news = []
+        for p in publishers:
+            if p.gid == self.controller.gid:
+                continue
+            known = next((i for i, q in enumerate(self.foreign_publishers) if q.gid == p.gid), None)
+            if known is None:
+                self.foreign_publishers.append(p)
+                news.append(p)
+            elif self.foreign_publishers[known].node is None and p.node is not None:
+                self.foreign_publishers[known] = p
+                news.append(p)
+        return news
 
     # -- commands -----------------------------------------------------------------------
     def on_command(self, gid, sequence, thrust, moment, now):
@@ -124,7 +141,7 @@ class CommandArbiter:
         if gid != self.controller.gid:
             self.foreign += 1
             if not any(p.gid == gid for p in self.foreign_publishers):
-                self.foreign_publishers.append(Publisher(gid, f"unknown publisher {gid.hex()}"))
+                self.foreign_publishers.append(Publisher(gid))
             return self._refuse(f"command {sequence} from a publisher that is not the "
                                 f"controller ({self._name(gid)})", count=False)
         if not (math.isfinite(thrust) and math.isfinite(moment)):
@@ -153,7 +170,7 @@ class CommandArbiter:
         return False
 
     def _name(self, gid):
-        return next((p.node for p in self.foreign_publishers if p.gid == gid), gid.hex())
+        return next((p.label for p in self.foreign_publishers if p.gid == gid), gid.hex())
 
     # -- time ---------------------------------------------------------------------------
     def deadline(self):

@@ -1,9 +1,10 @@
 """plant_node: the nonlinear SWQA (II.1)-(II.2) integrated with RK4, its sensors, the sim clock.
 
 Each control period the plant holds one command, integrates ``plant_rate /
-control_rate`` RK4 steps with the scenario's disturbance and actuator limits
-(swqa_core PlantSimulator.advance, the function the offline simulator calls), then
-publishes the true PlantState, the MeasuredState the controller answers, and /clock.
+control_rate`` RK4 steps with the scenario's models (aerodynamics, wind, disturbance,
+actuators: swqa_core PlantSimulator.advance, the function the offline simulator calls),
+then publishes the MeasuredState the controller answers (PlantSimulator.measure: the
+scenario's sensors), the true PlantState, and /clock.
 
 What to apply and when to advance is decided by swqa_plant.arbiter (ROS-free): the start
 gate, one controller only, sequence checks, the watchdog and the failsafe. This node
@@ -32,7 +33,7 @@ from swqa_graph.conversions import (decode_command, measured_state_cdr, plant_st
 from swqa_graph.exit_codes import ExitCode
 from swqa_graph.parameters import declare, declare_scenario, reject_undeclared
 from swqa_graph.scenario_topic import announce_scenario
-from swqa_graph.spin import main_wrapper
+from swqa_graph.spin import main_wrapper, stop_requested
 from swqa_plant.arbiter import FAILSAFES, MODES, CommandArbiter, Publisher, StartGate
 
 _GATE_POLL = 0.01          # [s] how often the start gate looks at the graph
@@ -60,8 +61,7 @@ class PlantNode(Node):
             settle=self.start_settle, timeout=self.start_timeout, opened=time.monotonic())
         self.finished = False
         self.exit_code = ExitCode.OK
-        self.applied = (0.0, 0.0)       # command held over the period that ended now
-        self.limited = False
+        self.period = None              # PeriodReport of the period that ended now
         self.recorder_ready = False
         self.tick_walls = []
         self.progress_every = max(1, int(round(_PROGRESS * sim.control_rate)))
@@ -128,13 +128,17 @@ class PlantNode(Node):
     def run(self, executor):
         """Wait for the graph, then fly; return the exit code."""
         import rclpy
-        while rclpy.ok() and not self.finished and self.arbiter.controller is None:
+
+        def going():
+            return rclpy.ok() and not stop_requested() and not self.finished
+
+        while going() and self.arbiter.controller is None:
             executor.spin_once(timeout_sec=0)
             self._open_gate()
             if self.arbiter.controller is None and not self.finished:
                 self.commands.wait(time.monotonic() + _GATE_POLL)
         next_graph_poll = time.monotonic()
-        while rclpy.ok() and not self.finished:
+        while going():
             now = time.monotonic()
             if now >= next_graph_poll:
                 executor.spin_once(timeout_sec=0)
@@ -153,7 +157,7 @@ class PlantNode(Node):
                   "measured-state subscribers": self.measured_pub.get_subscription_count(),
                   "clock subscribers": self.clock_pub.get_subscription_count(),
                   "recorder ready": int(self.recorder_ready)}
-        publishers = [Publisher(gid, node) for gid, node in self.commands.publishers()]
+        publishers = self._command_publishers()
         verdict = self.gate.check(counts, publishers, time.monotonic())
         if verdict == "wait":
             return
@@ -164,14 +168,17 @@ class PlantNode(Node):
             return
         self.arbiter.start(publishers[0], time.monotonic())
         self.run_wall_start = time.monotonic()
-        self.get_logger().info(f"graph complete: starting; commands from {publishers[0].node}")
+        self.get_logger().info(f"graph complete: starting; commands from {publishers[0].label}")
         self.publish_state()
 
+    def _command_publishers(self):
+        return [Publisher(gid, None if "_UNKNOWN_" in node else node)
+                for gid, node in self.commands.publishers()]
+
     def _watch_publishers(self):
-        publishers = [Publisher(gid, node) for gid, node in self.commands.publishers()]
-        for p in self.arbiter.on_publishers(publishers):
-            self.get_logger().error(f"a second publisher of {topics.COMMAND} appeared: {p.node}; "
-                                    f"its commands are ignored and the run fails")
+        for p in self.arbiter.on_publishers(self._command_publishers()):
+            self.get_logger().error(f"a second publisher of {topics.COMMAND} appeared: "
+                                    f"{p.label}; its commands are ignored and the run fails")
 
     def _take_commands(self):
         """Handle every command waiting; True if there was one."""
@@ -212,8 +219,7 @@ class PlantNode(Node):
             self.tick_walls.append(time.monotonic())
         thrust, moment = self.arbiter.command()
         t = self.sim.tick_time(self.arbiter.tick)
-        thrust, moment, self.limited = self.plant.advance(t, thrust, moment)
-        self.applied = (thrust, moment)
+        self.period = self.plant.advance(t, thrust, moment)
         self.arbiter.advanced()
         self.publish_state()
 
@@ -227,12 +233,14 @@ class PlantNode(Node):
             self.finished = True
             return
         a = self.arbiter
-        health = {"rejected": a.rejected, "late": a.late, "stale": a.stale,
-                  "limited": self.limited, "foreign": a.foreign}
-        # The measured state first: it is on the lock-step critical path.
-        self.measured_pub.publish(measured_state_cdr(n, t, state, n))
+        health = {"rejected": a.rejected, "late": a.late, "stale": a.stale, "foreign": a.foreign}
+        # The measured state first: it is on the lock-step critical path. Measured once
+        # per tick, in tick order, as the offline simulator does (its noise is a stream).
+        measured = self.plant.measure(n)
+        self.measured_pub.publish(measured_state_cdr(
+            n, t, measured, max(n - self.scenario.sensors.delay_ticks, 0)))
         self.state_pub.publish(plant_state_cdr(
-            n, t, state, self.plant.model.air_data(state), self.applied,
+            n, t, state, self.plant.air_data(t), self.plant.wind_at(t), self.period,
             self.plant.disturbance_at(t), health))
         self.clock_pub.publish(Clock(clock=stamp(t)))
         if n % self.progress_every == 0:
@@ -246,7 +254,7 @@ class PlantNode(Node):
         wall = time.monotonic() - self.run_wall_start
         summary = {"periods": a.tick, "rejected": a.rejected, "late": a.late,
                    "stale": a.stale, "foreign": a.foreign,
-                   "foreign_publishers": [p.node for p in a.foreign_publishers],
+                   "foreign_publishers": [p.label for p in a.foreign_publishers],
                    "wall_time": wall, "sim_time": self.sim.tick_time(a.tick),
                    "realtime_factor": self.sim.tick_time(a.tick) / max(wall, 1e-9)}
         if len(self.tick_walls) > 2:

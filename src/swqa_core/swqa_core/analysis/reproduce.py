@@ -9,8 +9,6 @@ reproduction report (between ``<!-- BEGIN name -->`` and ``<!-- END name -->``).
 
 import argparse
 import json
-import math
-import re
 import sys
 import time
 from pathlib import Path
@@ -20,6 +18,7 @@ import numpy as np
 from ..design.beard_jones import coefficients_from_poles, design_beard_jones
 from ..design.linear_model import input_matrix, model_matrices
 from ..design.lq_design import lq_design, stability_margins
+from .docblocks import markdown_table, update_blocks
 from .metrics import scenario_metrics
 from ..paper_values import ABAR_V2, BJ_GAINS, BJ_POLES, EIG_V5, F_V4, TABLE_I, TABLE_II
 from ..scenario import load_scenario
@@ -113,18 +112,10 @@ def compute():
 
 
 # -- text --------------------------------------------------------------------------
-def _table(headers, rows):
-    widths = [max(len(str(h)), *(len(str(r[i])) for r in rows)) for i, h in enumerate(headers)]
-    line = "| " + " | ".join(str(h).ljust(w) for h, w in zip(headers, widths)) + " |"
-    sep = "|" + "|".join("-" * (w + 2) for w in widths) + "|"
-    body = ["| " + " | ".join(str(c).ljust(w) for c, w in zip(r, widths)) + " |" for r in rows]
-    return [line, sep, *body]
-
-
 def blocks(res):
     """Markdown blocks of the report, by name."""
     out = {}
-    out["partition"] = _table(["k", *range(11)], [["t_k [s]", *(f"{t:.4f}" for t in res["partition"])]])
+    out["partition"] = markdown_table(["k", *range(11)], [["t_k [s]", *(f"{t:.4f}" for t in res["partition"])]])
     rows = []
     for i, j in _ENTRIES:
         p = ABAR_V2[i, j]
@@ -133,18 +124,18 @@ def blocks(res):
         rows.append([f"a{i + 1}{j + 1}", f"{p:g}", f"{ours['paper']:.5g}", f"{_rel(ours['paper'], p):+.2%}",
                      f"{dense:.5g}", f"{_rel(dense, p):+.2%}", f"{ours['jacobian']:.5g}",
                      f"{_rel(ours['jacobian'], p):+.2%}"])
-    out["abar"] = _table(["entry", "(V.2)", "paper model", "err", "paper, rho 1.184", "err",
+    out["abar"] = markdown_table(["entry", "(V.2)", "paper model", "err", "paper, rho 1.184", "err",
                           "jacobian", "err"], rows)
     f = np.array(res["F"])
     rows = [[f"F[{i + 1},{j + 1}]", f"{F_V4[i, j]:g}", f"{f[i, j]:.5g}", f"{_rel(f[i, j], F_V4[i, j]):+.3%}",
              f"{res['F_computed']['paper'][i][j]:.5g}", f"{res['F_computed']['jacobian'][i][j]:.5g}"]
             for i in range(2) for j in range(6)]
-    out["gain"] = _table(["entry", "(V.4)", "on printed (V.2)", "err", "on paper model",
+    out["gain"] = markdown_table(["entry", "(V.4)", "on printed (V.2)", "err", "on paper model",
                           "on jacobian model"], rows)
     rows = []
     for e_p, (re_, im) in zip(_sorted_eig(EIG_V5), res["closed_loop_eigenvalues"]):
         rows.append([f"{e_p.real:g}{e_p.imag:+g}j", f"{re_:.5f}{im:+.5f}j", f"{abs(complex(re_, im) - e_p):.2g}"])
-    out["eig"] = _table(["(V.5)", "sigma(A-bar - B F), ours", "|diff|"], rows)
+    out["eig"] = markdown_table(["(V.5)", "sigma(A-bar - B F), ours", "|diff|"], rows)
     plus = max(e[0] for e in res["closed_loop_eigenvalues_plus_bf"])
     out["eig"].append("")
     out["eig"].append(f"As printed, sigma(A-bar + B F) has max real part {plus:+.3f}: unstable (reading 8).")
@@ -153,10 +144,10 @@ def blocks(res):
              f"{res['table1']['jacobian'][k - 1]:.4f}"] for k in range(1, 11)]
     rows.append(["0 (hover, not in (IV.4))", "-", f"{res['lambda_0']['paper']:.4f}", "",
                  f"{res['lambda_0']['jacobian']:.4f}"])
-    out["table1"] = _table(["k", "Table I", "paper model", "diff", "jacobian model"], rows)
+    out["table1"] = markdown_table(["k", "Table I", "paper model", "diff", "jacobian model"], rows)
     g = res["bj_gains"]
     rows = [[k, f"{BJ_GAINS[k]:g}", f"{g[k]:.6g}", f"{_rel(g[k], BJ_GAINS[k]):+.3%}"] for k in BJ_GAINS]
-    out["bj"] = _table(["coefficient", "printed", "from the poles", "err"], rows)
+    out["bj"] = markdown_table(["coefficient", "printed", "from the poles", "err"], rows)
     out["bj"].append("")
     # Four decimals: the double poles split by ~1e-6 in the last bits of the
     # eigensolver, which differ between machines (the check to 1e-6 is in beard_jones).
@@ -172,7 +163,7 @@ def blocks(res):
             for variant in (key, key + "_l1"):
                 row += [f"{m[variant]:.5f}", f"{_rel(m[variant], p[key]):+.1%}" if p else ""]
         rows.append(row)
-    out["table2"] = _table(["scenario", "paper IAE y", "ours (2-norm)", "err", "ours (1-norm)",
+    out["table2"] = markdown_table(["scenario", "paper IAE y", "ours (2-norm)", "err", "ours (1-norm)",
                             "err", "paper IAE dy/dt", "ours (2-norm)", "err", "ours (1-norm)",
                             "err"], rows)
     rows = [[v["label"], f"{v['iae_y']:.5f}", f"{v['iae_dy']:.5f}", "yes" if v["no_fall"] else "NO",
@@ -181,20 +172,10 @@ def blocks(res):
              f"{v['alpha_min_deg']:.2f} / {v['alpha_max_deg']:.2f}",
              f"{v['final_speed']:.3f}", f"{v['final_gamma_deg']:.3f}", f"{v['min_lambda']:.4f}"]
             for v in res["variants"]]
-    out["variants"] = _table(["flight", "IAE y [m]", "IAE dy [m/s]", "no fall", "max F/W",
+    out["variants"] = markdown_table(["flight", "IAE y [m]", "IAE dy [m/s]", "no fall", "max F/W",
                               "min F [N]", "alpha after 0.5 s [deg]", "alpha all [deg]",
                               "final V [m/s]", "final G [deg]", "min lambda_k*"], rows)
     return out
-
-
-def update_doc(path, res):
-    text = Path(path).read_text()
-    for name, lines in blocks(res).items():
-        pattern = re.compile(rf"(<!-- BEGIN {name} -->\n).*?(<!-- END {name} -->)", re.S)
-        if not pattern.search(text):
-            raise KeyError(f"{path} has no block {name}")
-        text = pattern.sub(lambda m: m.group(1) + "\n".join(lines) + "\n" + m.group(2), text)
-    Path(path).write_text(text)
 
 
 def main(argv=None):
@@ -210,7 +191,7 @@ def main(argv=None):
     if args.json:
         Path(args.json).write_text(json.dumps(res, indent=1, default=float))
     if args.update_doc:
-        update_doc(args.update_doc, res)
+        update_blocks(args.update_doc, blocks(res))
     print(f"\n(computed in {time.perf_counter() - started:.1f} s)")
     return 0
 

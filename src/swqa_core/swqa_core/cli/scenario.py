@@ -15,6 +15,7 @@ import sys
 
 import yaml
 
+from ..analysis.docblocks import update_blocks
 from ..errors import SwqaError
 from ..scenario import load_scenario, nested, scenario_keys, to_yaml
 from ..schema import describe
@@ -62,6 +63,8 @@ def main(argv=None):
     sub = parser.add_subparsers(dest="command", required=True)
     k = sub.add_parser("keys", help="list every scenario key")
     k.add_argument("--markdown", action="store_true", help="as the table of docs/scenarios.md")
+    k.add_argument("--update-doc", metavar="PATH",
+                   help="rewrite the generated key table of this file (docs/scenarios.md)")
     for name in ("show", "params"):
         p = sub.add_parser(name, help=f"{name} a resolved scenario")
         p.add_argument("scenario", help="name under config/scenarios/ or YAML path")
@@ -71,6 +74,9 @@ def main(argv=None):
                            help="list where each value that is not a default comes from")
     args = parser.parse_args(argv)
     if args.command == "keys":
+        if args.update_doc:
+            update_blocks(args.update_doc, {"keys": keys_markdown()})
+            return 0
         if args.markdown:
             print("\n".join(keys_markdown()))
         else:

@@ -1,17 +1,18 @@
-"""The control law (IV.1) as a discrete-time stepper with explicit state.
+"""The control law (IV.1) as a discrete-time stepper with explicit state (control.base).
 
-At each control instant t_n the stepper maps (t_n, plant state, ReferenceSample) to
+At each control instant t_n the stepper maps (t_n, measured state, ReferenceSample) to
 
     u = u-bar + u^,  u-bar = -F x,  u^ = H^l (C x^ - y)              (IV.1), (IV.5), (IV.7)
     F_total = F-bar + u[0],  Tq_total = Tq-bar + u[1]
 
 and advances the Beard-Jones filter state x^ over one control period, discretized
-exactly with y held (zero-order hold). The same object runs in the offline simulator
-and inside the controller node.
+exactly with y held (zero-order hold). The command's parts are ``trim`` (F-bar, Tq-bar),
+``feedback`` (-F x) and ``rejection`` (u^); its phase is ``track``. The same object runs
+in the offline simulator and inside the controller node.
 """
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from scipy.linalg import expm
@@ -19,8 +20,10 @@ from scipy.linalg import expm
 from ..model.dynamics import wrap_angle
 from ..errors import ParameterError
 from ..design.linear_model import output_matrix
+from .base import Command, Controller
 
-__all__ = ["ControlLaw", "ControlOutput", "incremental_state", "FRAME_SWITCH_POLICIES"]
+__all__ = ["ControlLaw", "LQCommand", "LQDetails", "ControlOutput", "incremental_state",
+           "FRAME_SWITCH_POLICIES"]
 
 FRAME_SWITCH_POLICIES = ("keep", "rotate")
 
@@ -37,21 +40,50 @@ def incremental_state(state, ref):
                      wrap_angle(state[4] - ref.theta), state[5] - ref.theta_rate])
 
 
-@dataclass(frozen=True)
-class ControlOutput:
-    """One command and its parts. Thrust [N], moment [N m]; arrays are (2,) [f, tau_q]."""
+class LQDetails(NamedTuple):
+    """Diagnostics of one LQ command; arrays are (2,) [f [N], tau_q [N m]] or (6,)."""
 
-    thrust: float
-    moment: float
-    trim: tuple          # (F-bar [N], Tq-bar [N m])
-    feedback: np.ndarray  # -F x
-    rejection: np.ndarray  # u^ of the Beard-Jones filter (zeros when disabled)
-    x: np.ndarray         # (6,) incremental state
+    x: np.ndarray             # (6,) incremental state (III.13)
     filter_state: np.ndarray  # (6,) x^ used for this command
-    interval: int
+    interval: int             # k: t in (t_k, t_k+1]
+    feedback: np.ndarray      # (2,) -F x
+    rejection: np.ndarray     # (2,) u^ of the Beard-Jones filter (zeros when disabled)
 
 
-class ControlLaw:
+class LQCommand(Command):
+    """A Command of the LQ law; its diagnostics are also attributes, as the controller
+    node and the recorder read them: ``trim`` (F-bar [N], Tq-bar [N m]), ``feedback`` and
+    ``rejection`` ((2,) arrays), ``x`` (6,), ``filter_state`` (6,), ``interval``."""
+
+    @property
+    def trim(self):
+        return self.parts[0][1:]
+
+    @property
+    def feedback(self):
+        return self.details.feedback
+
+    @property
+    def rejection(self):
+        return self.details.rejection
+
+    @property
+    def x(self):
+        return self.details.x
+
+    @property
+    def filter_state(self):
+        return self.details.filter_state
+
+    @property
+    def interval(self):
+        return self.details.interval
+
+
+ControlOutput = LQCommand    # the name of the LQ command before control.base
+
+
+class ControlLaw(Controller):
     """State feedback plus optional Beard-Jones filter, stepped at a fixed period.
 
     Parameters
@@ -94,7 +126,8 @@ class ControlLaw:
         self.frame_angle = None
 
     def step(self, t, state, ref):
-        """Command for plant ``state`` at time ``t`` [s] against ReferenceSample ``ref``."""
+        """LQCommand for the measured ``state`` at time ``t`` [s] against ReferenceSample
+        ``ref``."""
         if self.frame_angle is not None and ref.frame_angle != self.frame_angle:
             self._on_frame_switch(ref.frame_angle - self.frame_angle)
         self.frame_angle = ref.frame_angle
@@ -108,10 +141,13 @@ class ControlLaw:
         else:
             rejection = np.zeros(2)
         u = feedback + rejection
-        return ControlOutput(thrust=ref.thrust + float(u[0]), moment=ref.moment + float(u[1]),
-                             trim=(ref.thrust, ref.moment), feedback=feedback,
-                             rejection=rejection, x=x, filter_state=xhat,
-                             interval=ref.interval)
+        fb_thrust, fb_moment = feedback.tolist()
+        rej_thrust, rej_moment = rejection.tolist()
+        return LQCommand(ref.thrust + float(u[0]), ref.moment + float(u[1]),
+                         (("trim", ref.thrust, ref.moment),
+                          ("feedback", fb_thrust, fb_moment),
+                          ("rejection", rej_thrust, rej_moment)),
+                         "track", LQDetails(x, xhat, ref.interval, feedback, rejection))
 
     def _on_frame_switch(self, delta):
         if self.frame_switch != "rotate":

@@ -5,19 +5,26 @@ the X axis, nose up positive. The plant state is the tuple
 
     s = (X [m], Z [m], dX/dt [m/s], dZ/dt [m/s], Theta [rad], dTheta/dt [rad/s])
 
-and its time derivative is ``LongitudinalModel.derivative(s, F, Tq, dx, dz)``:
+and its time derivative is ``LongitudinalModel.derivative(s, F, Tq, dx, dz, wx, wz)``:
 
     d2X/dt2 = -(cos G D + sin G L)/m + F cos(Theta)/m + dx
     d2Z/dt2 = -(-sin G D + cos G L)/m + g - F sin(Theta)/m + dz
     d2Theta/dt2 = (Tq + M + c(h - h0) L) / I_y
 
-with V = |(dX/dt, dZ/dt)|, G = atan2(-dZ/dt, dX/dt) the flight-path angle and
-alpha = Theta - G, wrapped to (-pi, pi]. The disturbance (dx, dz) [m/s^2] is an
-acceleration added to the right side of (II.1). Pure-float code: it is the hot path.
+with the air-relative velocity v_a = (dX/dt - wx, dZ/dt - wz) of the wind (wx, wz) [m/s]
+(swqa_core.model.wind), V = |v_a|, G = atan2(-v_a,z, v_a,x) its flight-path angle and
+alpha = Theta - G, wrapped to (-pi, pi]: lift L is perpendicular and drag D opposite to
+v_a. L = q S C_L, D = q S C_D, M = q S c C_M, q = rho V^2 / 2, with the coefficients of
+the ``aero`` model (swqa_core.model.aero). In still air (w = 0) this is (II.1)-(II.2)
+exactly. The disturbance (dx, dz) [m/s^2] is an acceleration added to the right side of
+(II.1). Pure-float code: it is the hot path.
 """
 
 import math
 from dataclasses import dataclass
+
+from ..errors import ParameterError
+from .aero import AeroConfig, paper_coefficients
 
 __all__ = ["LongitudinalModel", "AeroSample", "rk4_hold", "wrap_angle"]
 
@@ -34,10 +41,10 @@ def wrap_angle(angle):
 
 @dataclass(frozen=True)
 class AeroSample:
-    """Air-relative quantities of one plant state."""
+    """Air-relative quantities of one plant state (in still air, the inertial V, Gamma)."""
 
-    speed: float          # [m/s] V
-    flight_path: float    # [rad] Gamma
+    speed: float          # [m/s] V = |v_a|
+    flight_path: float    # [rad] Gamma of v_a
     alpha: float          # [rad] angle of attack
     lift: float           # [N] L
     drag: float           # [N] D
@@ -45,10 +52,12 @@ class AeroSample:
 
 
 class LongitudinalModel:
-    """Forces, moments and state derivative of (II.1)-(II.2) for one AircraftParams."""
+    """Forces, moments and state derivative of (II.1)-(II.2) for one AircraftParams and
+    aerodynamic model (AeroConfig; default: the paper's coefficients)."""
 
-    def __init__(self, params):
+    def __init__(self, params, aero=AeroConfig()):
         self.params = params
+        self.aero = aero
         self._m = params.mass
         self._g = params.gravity
         self._iy = params.inertia_y
@@ -56,67 +65,84 @@ class LongitudinalModel:
         self._c = params.mean_chord
         self._arm = params.static_margin_arm
         self._coef = params.aero.per_radian()
+        self._coefficients, self._aero_params = aero.coefficient_function(self._coef)
+        self._aero_forces = self._build_aero_forces()
         self._derivative = self._build_derivative()
 
     # -- aerodynamics -------------------------------------------------------------------
+    def _build_aero_forces(self):
+        coefficients, params, chord = self._coefficients, self._aero_params, self._c
+
+        def aero_forces(qs, alpha):
+            """(L, D, M) [N, N, N m] for q S = ``qs`` [N] and ``alpha`` [rad]."""
+            c_l, c_d, c_m = coefficients(alpha, params)
+            return qs * c_l, qs * c_d, qs * chord * c_m
+
+        return aero_forces
+
     def forces(self, speed, alpha):
         """(L, D, M) [N, N, N m] at airspeed ``speed`` [m/s] and ``alpha`` [rad]."""
-        cl0, cl1, cd0, cd1, cd2, cm0, cm1 = self._coef
-        qs = self._half_rho_s * speed * speed
-        return (qs * (cl0 + cl1 * alpha),
-                qs * (cd0 + cd1 * alpha + cd2 * alpha * alpha),
-                qs * self._c * (cm0 + cm1 * alpha))
+        return self._aero_forces(self._half_rho_s * speed * speed, alpha)
 
     def force_derivatives(self, speed, alpha):
-        """Partial derivatives of (L, D, M) with respect to V and alpha.
+        """Partial derivatives of (L, D, M) with respect to V and alpha, of the paper's
+        coefficients (the design models' aerodynamics).
 
         Returns ``((L_V, L_a), (D_V, D_a), (M_V, M_a))``.
         """
-        cl0, cl1, cd0, cd1, cd2, cm0, cm1 = self._coef
+        if self.aero.model != "paper":
+            raise ParameterError(f"force derivatives of aero model {self.aero.model!r}: only "
+                                 f"the paper's coefficients are linearized")
+        _, cl1, _, cd1, cd2, _, cm1 = self._coef
+        c_l, c_d, c_m = paper_coefficients(alpha, self._coef)
         qs = self._half_rho_s * speed * speed
         rho_v_s = 2.0 * self._half_rho_s * speed
-        return ((rho_v_s * (cl0 + cl1 * alpha), qs * cl1),
-                (rho_v_s * (cd0 + cd1 * alpha + cd2 * alpha * alpha), qs * (cd1 + 2.0 * cd2 * alpha)),
-                (rho_v_s * self._c * (cm0 + cm1 * alpha), qs * self._c * cm1))
+        return ((rho_v_s * c_l, qs * cl1),
+                (rho_v_s * c_d, qs * (cd1 + 2.0 * cd2 * alpha)),
+                (rho_v_s * self._c * c_m, qs * self._c * cm1))
 
-    def air_data(self, state):
-        """AeroSample of a plant state tuple."""
+    def air_data(self, state, wind=(0.0, 0.0)):
+        """AeroSample of a plant state tuple in the wind ``wind`` = (wx, wz) [m/s]: V, G
+        and alpha of the air-relative velocity."""
         _, _, xd, zd, theta, _ = state
-        speed = math.hypot(xd, zd)
-        gamma = math.atan2(-zd, xd)
+        xa, za = xd - wind[0], zd - wind[1]
+        speed = math.hypot(xa, za)
+        gamma = math.atan2(-za, xa)
         alpha = wrap_angle(theta - gamma)
         lift, drag, moment = self.forces(speed, alpha)
         return AeroSample(speed, gamma, alpha, lift, drag, moment)
 
     # -- dynamics -------------------------------------------------------------------
-    def derivative(self, state, thrust, moment_cmd, dist_x=0.0, dist_z=0.0):
-        """ds/dt for thrust F [N], pitch moment Tq [N m], disturbance (dx, dz) [m/s^2]."""
-        return self._derivative(state, thrust, moment_cmd, dist_x, dist_z)
+    def derivative(self, state, thrust, moment_cmd, dist_x=0.0, dist_z=0.0, wind_x=0.0,
+                   wind_z=0.0):
+        """ds/dt for thrust F [N], pitch moment Tq [N m], disturbance (dx, dz) [m/s^2] and
+        wind (wx, wz) [m/s]."""
+        return self._derivative(state, thrust, moment_cmd, dist_x, dist_z, wind_x, wind_z)
 
     def _build_derivative(self):
         # A closure over the constants: local names are the fastest lookups in CPython,
         # and this function is called four times per RK4 step.
-        cl0, cl1, cd0, cd1, cd2, cm0, cm1 = self._coef
-        half_rho_s, chord, arm = self._half_rho_s, self._c, self._arm
+        aero_forces = self._aero_forces
+        half_rho_s, arm = self._half_rho_s, self._arm
         inv_m, g, inv_iy = 1.0 / self._m, self._g, 1.0 / self._iy
         sqrt, atan2, cos, sin, pi = math.sqrt, math.atan2, math.cos, math.sin, math.pi
 
-        def derivative(state, thrust, moment_cmd, dist_x=0.0, dist_z=0.0):
+        def derivative(state, thrust, moment_cmd, dist_x=0.0, dist_z=0.0, wind_x=0.0,
+                       wind_z=0.0):
             _, _, xd, zd, theta, theta_d = state
-            v2 = xd * xd + zd * zd
+            xa = xd - wind_x          # air-relative velocity (exactly xd in still air)
+            za = zd - wind_z
+            v2 = xa * xa + za * za
             speed = sqrt(v2)
             if speed > 0.0:
-                cos_g = xd / speed
-                sin_g = -zd / speed
+                cos_g = xa / speed
+                sin_g = -za / speed
             else:
                 cos_g, sin_g = 1.0, 0.0
             alpha = theta - atan2(sin_g, cos_g)
             if not -pi < alpha <= pi:
                 alpha = wrap_angle(alpha)
-            qs = half_rho_s * v2
-            lift = qs * (cl0 + cl1 * alpha)
-            drag = qs * (cd0 + cd1 * alpha + cd2 * alpha * alpha)
-            aero_m = qs * chord * (cm0 + cm1 * alpha)
+            lift, drag, aero_m = aero_forces(half_rho_s * v2, alpha)
             f_m = thrust * inv_m
             return (xd, zd,
                     -(cos_g * drag + sin_g * lift) * inv_m + f_m * cos(theta) + dist_x,
@@ -127,20 +153,46 @@ class LongitudinalModel:
         return derivative
 
 
-def rk4_hold(model, state, t0, thrust, moment, disturbance, step, count):
-    """Integrate ``count`` RK4 steps of ``step`` [s] from ``(t0, state)``, input held.
+def rk4_hold(model, state, t0, thrust, moment, disturbance, step, count, winds=None,
+             lag=None):
+    """Integrate ``count`` RK4 steps of ``step`` [s] from ``(t0, state)``, command held.
 
-    ``disturbance(t) -> (dx, dz)`` [m/s^2] is evaluated at the RK4 stage times; pass
-    ``None`` for no disturbance. Returns the final state tuple. The command (thrust [N],
-    moment [N m]) is constant over the interval: a zero-order hold. Written out per
-    component: this loop is most of the offline run time.
+    Parameters
+    ----------
+    model : LongitudinalModel.
+    state : 6-tuple of the body, or with ``lag`` an 8-tuple: the body and the actual
+        (F_a [N], Tq_a [N m]).
+    t0 : float, s.
+    thrust, moment : float, N and N m: the command held over the interval (zero-order
+        hold).
+    disturbance : ``disturbance(t) -> (dx, dz)`` [m/s^2] evaluated at the RK4 stage times,
+        or None (no disturbance).
+    step : float, s; count : int, number of steps.
+    winds : None (still air), or ``count`` tuples (wx0, wz0, wxm, wzm, wx1, wz1) [m/s]:
+        the wind at the start, middle and end of each step (``Wind.stages``).
+    lag : None, or (1/tau_F, 1/tau_q) [1/s]: the actuator lags, integrated with the body,
+        dF_a/dt = (thrust - F_a)/tau_F, dTq_a/dt = (moment - Tq_a)/tau_q; the body feels
+        (F_a, Tq_a). A rate of 0 keeps that actual value constant.
+
+    Returns
+    -------
+    The final state tuple, of the length of ``state``. Written out per component: this
+    loop is most of the offline run time.
     """
     f = model._derivative
-    x, z, xd, zd, th, thd = state
+    lagged = lag is not None
+    if lagged:
+        x, z, xd, zd, th, thd, fa, ma = state
+        kf, km = lag
+    else:
+        x, z, xd, zd, th, thd = state
+        f1 = f2 = f3 = f4 = thrust
+        m1 = m2 = m3 = m4 = moment
     h = step
     half = 0.5 * h
     sixth = h / 6.0
     d_end = disturbance(t0) if disturbance is not None else (0.0, 0.0)
+    wx0 = wz0 = wxm = wzm = wx1 = wz1 = 0.0
     for i in range(count):
         t = t0 + i * h
         if disturbance is None:
@@ -148,20 +200,39 @@ def rk4_hold(model, state, t0, thrust, moment, disturbance, step, count):
         else:
             d0, dm, d1 = d_end, disturbance(t + half), disturbance(t + h)
             d_end = d1
-        a1, b1, c1, e1, g1, k1 = f((x, z, xd, zd, th, thd), thrust, moment, d0[0], d0[1])
+        if winds is not None:
+            wx0, wz0, wxm, wzm, wx1, wz1 = winds[i]
+        if lagged:
+            f1, m1 = fa, ma
+        a1, b1, c1, e1, g1, k1 = f((x, z, xd, zd, th, thd), f1, m1, d0[0], d0[1], wx0, wz0)
+        if lagged:
+            p1, q1 = (thrust - f1) * kf, (moment - m1) * km
+            f2, m2 = fa + half * p1, ma + half * q1
         a2, b2, c2, e2, g2, k2 = f((x + half * a1, z + half * b1, xd + half * c1,
                                     zd + half * e1, th + half * g1, thd + half * k1),
-                                   thrust, moment, dm[0], dm[1])
+                                   f2, m2, dm[0], dm[1], wxm, wzm)
+        if lagged:
+            p2, q2 = (thrust - f2) * kf, (moment - m2) * km
+            f3, m3 = fa + half * p2, ma + half * q2
         a3, b3, c3, e3, g3, k3 = f((x + half * a2, z + half * b2, xd + half * c2,
                                     zd + half * e2, th + half * g2, thd + half * k2),
-                                   thrust, moment, dm[0], dm[1])
+                                   f3, m3, dm[0], dm[1], wxm, wzm)
+        if lagged:
+            p3, q3 = (thrust - f3) * kf, (moment - m3) * km
+            f4, m4 = fa + h * p3, ma + h * q3
         a4, b4, c4, e4, g4, k4 = f((x + h * a3, z + h * b3, xd + h * c3,
                                     zd + h * e3, th + h * g3, thd + h * k3),
-                                   thrust, moment, d1[0], d1[1])
+                                   f4, m4, d1[0], d1[1], wx1, wz1)
         x += sixth * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
         z += sixth * (b1 + 2.0 * b2 + 2.0 * b3 + b4)
         xd += sixth * (c1 + 2.0 * c2 + 2.0 * c3 + c4)
         zd += sixth * (e1 + 2.0 * e2 + 2.0 * e3 + e4)
         th += sixth * (g1 + 2.0 * g2 + 2.0 * g3 + g4)
         thd += sixth * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        if lagged:
+            p4, q4 = (thrust - f4) * kf, (moment - m4) * km
+            fa += sixth * (p1 + 2.0 * p2 + 2.0 * p3 + p4)
+            ma += sixth * (q1 + 2.0 * q2 + 2.0 * q3 + q4)
+    if lagged:
+        return (x, z, xd, zd, th, thd, fa, ma)
     return (x, z, xd, zd, th, thd)

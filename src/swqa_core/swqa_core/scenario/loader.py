@@ -21,13 +21,17 @@ from pathlib import Path
 import yaml
 
 from ..analysis.metrics import NoFallCriterion
+from ..control.factory import ControllerConfig
 from ..design.controller_design import DesignConfig, FilterConfig, design_controller
 from ..design.reference import PathConfig, ReferencePath
 from ..errors import ParameterError
 from ..model.actuators import ActuatorConfig
+from ..model.aero import AeroConfig
 from ..model.disturbance import DisturbanceConfig
 from ..model.dynamics import LongitudinalModel
 from ..model.params import AircraftParams
+from ..model.sensors import SensorConfig
+from ..model.wind import WindConfig
 from ..schema import build, coerce, flatten, keys, param, section, suggest
 from ..sim.config import SimulationConfig
 from .config_paths import resolve_scenario_path
@@ -45,21 +49,31 @@ class Scenario:
     name: str = param("unnamed", "", "scenario name, shown in summaries and bags")
     description: str = param("", "", "one line on what the scenario flies")
     aircraft: AircraftParams = section(AircraftParams, "the real aircraft: what the plant flies")
+    aero: AeroConfig = section(AeroConfig, "the plant's aerodynamic coefficients: paper or "
+                               "stall (docs/models.md)")
     path: PathConfig = section(PathConfig, "the take-off path (V.1) and its trim")
     design: DesignConfig = section(DesignConfig, "the LQ design (IV.2)-(IV.5)")
     filter: FilterConfig = section(FilterConfig, "the Beard-Jones filter (IV.7)")
+    controller: ControllerConfig = section(ControllerConfig, "the control law flown: lq, trim, "
+                                           "px4, ardupilot (docs/baselines.md)")
     disturbance: DisturbanceConfig = section(DisturbanceConfig,
                                              "acceleration disturbance added to (II.1)")
-    actuators: ActuatorConfig = section(ActuatorConfig, "actuator limits of the plant")
-    simulation: SimulationConfig = section(SimulationConfig, "rates and duration")
+    wind: WindConfig = section(WindConfig, "the air's velocity: constant, gust, Dryden "
+                               "turbulence (docs/models.md)")
+    actuators: ActuatorConfig = section(ActuatorConfig, "actuator limits, rate limits and "
+                                        "lags of the plant")
+    sensors: SensorConfig = section(SensorConfig, "noise, bias and delay of the state the "
+                                    "controller reads")
+    simulation: SimulationConfig = section(SimulationConfig, "rates, duration and random seed")
     no_fall: NoFallCriterion = section(NoFallCriterion, "the no-fall criterion (docs/no-fall.md)")
     sources: dict = field(default_factory=dict, compare=False, repr=False,
                           metadata={"swqa_internal": True})
 
     # -- the core objects it describes ------------------------------------------------
     def model(self):
-        """The plant: the real aircraft's dynamics (II.1)-(II.2)."""
-        return LongitudinalModel(self.aircraft)
+        """The plant: the real aircraft's dynamics (II.1)-(II.2) with ``aero``'s
+        coefficients."""
+        return LongitudinalModel(self.aircraft, self.aero)
 
     def design_model(self):
         """The controller's model of the aircraft (``design.aircraft``)."""

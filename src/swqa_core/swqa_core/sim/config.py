@@ -1,4 +1,5 @@
-"""Rates and duration of a flight: the ``simulation`` section, and the one tick clock."""
+"""Rates, duration and random seed of a flight: the ``simulation`` section, and the one tick
+clock."""
 
 from dataclasses import dataclass
 
@@ -9,12 +10,15 @@ __all__ = ["SimulationConfig"]
 
 @dataclass(frozen=True)
 class SimulationConfig:
-    """Plant RK4 rate and control rate [Hz], duration [s]; tick n is at t_n = n / control_rate."""
+    """Plant RK4 rate and control rate [Hz], duration [s], random seed; tick n is at
+    t_n = n / control_rate."""
 
     plant_rate: float = param(1000.0, "Hz", "RK4 integration rate of the plant", gt=0.0)
     control_rate: float = param(200.0, "Hz", "control rate; the plant holds each command "
                                 "one period", gt=0.0)
     duration: float = param(5.0, "s", "flight time", gt=0.0)
+    seed: int = param(0, "", "seed of every random stream of the plant (turbulence, sensor "
+                      "noise; swqa_core.model.noise)", ge=0)
 
     def __post_init__(self):
         ratio = self.plant_rate / self.control_rate
