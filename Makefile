@@ -37,6 +37,8 @@ docs: reproduce
 	@$(ENV) swqa-scenario keys --update-doc docs/scenarios.md
 	@$(ENV) python -m swqa_core.analysis.models_report --update-doc docs/models.md \
 	    --figures docs/figures > /dev/null
+	@$(ENV) swqa-compare --update-doc docs/baselines.md --figures docs/figures \
+	    --out bags/compare > /dev/null
 
 # docs/figures: S1, S2, S3 flown through the graph, then the paper's Fig. 2 and Fig. 3.
 figures: setup

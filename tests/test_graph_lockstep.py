@@ -3,7 +3,7 @@ with the real aircraft or only the controller's design model changed."""
 
 import numpy as np
 import pytest
-from swqa_msgs.msg import ControlCommand, ControllerStatus, PlantState
+from swqa_msgs.msg import ControlCommand, ControllerStatus, MeasuredState, PlantState
 
 from graph_helpers import start_graph, subscribe, summary
 from swqa_core.scenario import load_scenario
@@ -72,3 +72,55 @@ def test_two_runs_are_identical(graph, probe):
     assert c1.shape == c2.shape == (1001, 3)
     assert np.array_equal(s1, s2)
     assert np.array_equal(c1, c2), np.argwhere(c1 != c2)[:5]
+
+
+@pytest.mark.parametrize("name", ["S2_stall", "S2_gust", "S2_turbulence", "S2_actuators",
+                                  "S2_sensors", "S2_real"])
+def test_plant_models_fly_the_offline_numbers(graph, probe, name):
+    """Each plant model through the graph, noise and turbulence included: lock-step equals
+    the offline run to 1e-9, and the bag's topics hold the true and the measured state."""
+    measured = subscribe(probe, MeasuredState, topics.MEASURED_STATE)
+    sc = load_scenario(name)
+    states, commands, _, plant = fly(graph, probe, sc)
+    offline = simulate(sc)
+    s, c = as_arrays(states, commands)
+    assert summary(plant)["rejected"] == 0
+    assert np.max(np.abs(s - offline.record.state)) <= 1e-9
+    assert np.max(np.abs(c[:, :2] - np.array([[o.thrust, o.moment] for o in offline.outputs]))) <= 1e-9
+    probe.spin_until(lambda: len(measured) >= 1001, 10)
+    m = np.array([[x.x, x.z, x.x_dot, x.z_dot, x.pitch, x.pitch_rate]
+                  for x in sorted(measured, key=lambda x: x.sequence)])
+    assert np.max(np.abs(m - offline.measured)) <= 1e-9
+    if not sc.sensors.ideal:                        # the controller did not read the truth
+        assert np.max(np.abs(m - offline.record.state)) > 1e-4
+    held = np.array([x.thrust for x in states[1:]])
+    assert np.max(np.abs(held - np.array([p.thrust for p in offline.periods]))) <= 1e-9
+
+
+@pytest.mark.parametrize("law", ["px4", "ardupilot"])
+@pytest.mark.parametrize("name", ["S1", "S2"])
+def test_baselines_fly_through_the_graph(graph, probe, law, name):
+    """Each autopilot-style baseline: lock-step equals offline, it does not fall, and its
+    phases are in the recorded status."""
+    from swqa_core.analysis.metrics import scenario_metrics
+    sc = load_scenario(name, overrides={"controller.law": law})
+    states, commands, statuses, plant = fly(graph, probe, sc)
+    offline = simulate(sc)
+    s, c = as_arrays(states, commands)
+    assert np.max(np.abs(s - offline.record.state)) <= 1e-9
+    assert np.max(np.abs(c[:, :2] - np.array([[o.thrust, o.moment] for o in offline.outputs]))) <= 1e-9
+    assert scenario_metrics(offline.record, sc)["no_fall"]
+    phases = [m.phase for m in sorted(statuses, key=lambda m: m.sequence)]
+    assert phases == [o.phase for o in offline.outputs]
+    assert set(phases) == {"hover", "transition", "fixed_wing"}
+    assert all(m.law == law for m in statuses)
+
+
+def test_a_baseline_reports_its_abort(graph, probe):
+    """PX4's quad-chute: a transition that times out goes back to hover, in the status."""
+    sc = load_scenario("S1", overrides={"controller.law": "px4",
+                                        "controller.px4.VT_TRANS_TIMEOUT": 1.0})
+    _, _, statuses, _ = fly(graph, probe, sc)
+    phases = [m.phase for m in sorted(statuses, key=lambda m: m.sequence)]
+    assert phases[-1] == "abort" and "transition" in phases
+    assert any(m.event for m in statuses if m.phase == "abort")

@@ -20,5 +20,6 @@ setup(
         "swqa-run = swqa_bringup.runner:main",
         "swqa-replay-check = swqa_bringup.replay_check:main",
         "swqa-report = swqa_bringup.report:main",
+        "swqa-compare = swqa_bringup.compare:main",
     ]},
 )

@@ -9,7 +9,10 @@ Reads the bags with the mcap library (no ROS) and writes, in ``--out``:
   fig2d_pitch_error.png    theta = Theta - Theta-bar vs X-bar
   fig3a_forces.png         weight, thrust, lift, drag vs X-bar
   fig3b_pitch_moment.png   nominal Tq-bar and applied Tq vs X-bar
-  fig3c_alpha.png          nominal alpha-bar and actual alpha vs X-bar
+  fig3c_alpha.png          nominal alpha-bar and actual alpha vs X-bar, with +-alpha0
+                           (aero.alpha0) where the stall model is on
+  fig3d_actuators_wind.png with an actuator model: commanded and actual thrust; with
+                           wind: w_x and w_z (an empty panel says neither is on)
   fig2.png, fig3.png       the panels side by side
   metrics.md, metrics.json the flight metrics of each bag (swqa_core.metrics)
 One line style per bag, as in the paper (dashed red, dash-dotted blue, solid black, ...).
@@ -38,7 +41,7 @@ __all__ = ["main", "load_flight", "PANELS"]
 STYLES = [("tab:red", "--"), ("tab:blue", "-."), ("black", "-"), ("tab:green", ":"),
           ("tab:purple", (0, (5, 1, 1, 1))), ("tab:orange", (0, (1, 1)))]
 PANELS = ("fig2a_position", "fig2b_output", "fig2c_output_rate", "fig2d_pitch_error",
-          "fig3a_forces", "fig3b_pitch_moment", "fig3c_alpha")
+          "fig3a_forces", "fig3b_pitch_moment", "fig3c_alpha", "fig3d_actuators_wind")
 
 
 def load_flight(bag, scenario_spec=None):
@@ -66,6 +69,9 @@ def load_flight(bag, scenario_spec=None):
                             else np.nan for m in states]),
         "alpha_ref": np.degrees(record.ref["alpha"]),
         "alpha": np.degrees([m.angle_of_attack for m in states]),
+        "alpha0": scenario.aero.alpha0 if scenario.aero.model == "stall" else None,
+        "commanded_thrust": record.commanded_thrust, "actual_thrust": record.actual_thrust,
+        "wind": record.wind,
     }
 
 
@@ -101,9 +107,23 @@ def _panel(ax, name, flights, labels):
         elif name == "fig3c_alpha":
             ax.plot(xr, f["alpha_ref"], color=color, ls=":", label=f"nominal {label}")
             ax.plot(xr, f["alpha"], color=color, ls="-", lw=0.8, label=f"actual {label}")
+            if f["alpha0"] is not None:
+                for sign in (1, -1):
+                    ax.axhline(sign * f["alpha0"], color=color, ls="--", lw=0.6,
+                               label=f"+-alpha0 {label}" if sign > 0 else None)
             ax.set(xlabel="X-bar [m]", ylabel="alpha [deg]", title="(c) angle of attack")
+        elif name == "fig3d_actuators_wind":
+            if f["commanded_thrust"] is not None:
+                ax.plot(xr, f["commanded_thrust"], color=color, ls=":", label=f"commanded F {label}")
+                ax.plot(xr, f["actual_thrust"], color=color, ls="-", lw=0.8, label=f"actual F {label}")
+            if f["wind"] is not None:
+                ax.plot(xr, f["wind"][:, 0], color=color, ls="--", label=f"w_x {label}")
+                ax.plot(xr, f["wind"][:, 1], color=color, ls="-.", label=f"w_z (down) {label}")
+            ax.set(xlabel="X-bar [m]", ylabel="thrust [N] / wind [m/s]",
+                   title="(d) actuators and wind (where a model is on)")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7)
 
 
 def write_figures(flights, labels, out):
@@ -116,9 +136,8 @@ def write_figures(flights, labels, out):
         fig.savefig(out / f"{name}.png")
         plt.close(fig)
         written.append(out / f"{name}.png")
-    for combo, names, shape in (("fig2", PANELS[:4], (2, 2)), ("fig3", PANELS[4:], (1, 3))):
-        fig, axes = plt.subplots(*shape, figsize=(12, 8) if shape == (2, 2) else (16, 4.6),
-                                 dpi=100)
+    for combo, names, shape in (("fig2", PANELS[:4], (2, 2)), ("fig3", PANELS[4:], (2, 2))):
+        fig, axes = plt.subplots(*shape, figsize=(12, 8), dpi=100)
         for ax, name in zip(np.ravel(axes), names):
             _panel(ax, name, flights, labels)
         fig.tight_layout()

@@ -24,7 +24,7 @@ from ..analysis.metrics import NoFallCriterion
 from ..control.factory import ControllerConfig
 from ..design.controller_design import DesignConfig, FilterConfig, design_controller
 from ..design.reference import PathConfig, ReferencePath
-from ..errors import ParameterError
+from ..errors import DesignError, ParameterError
 from ..model.actuators import ActuatorConfig
 from ..model.aero import AeroConfig
 from ..model.disturbance import DisturbanceConfig
@@ -84,8 +84,18 @@ class Scenario:
         return ReferencePath(model or self.design_model(), self.path)
 
     def controller_design(self, path=None, enforce=True):
-        return design_controller(path or self.reference_path(), self.design, self.filter,
-                                 enforce=enforce)
+        """The LQ design (and Beard-Jones filter) on the design model; a DesignError says
+        which check failed and on which model of the aircraft."""
+        try:
+            return design_controller(path or self.reference_path(), self.design, self.filter,
+                                     enforce=enforce)
+        except DesignError as exc:
+            a = self.design.aircraft
+            raise DesignError(
+                f"controller design refused: {exc}, on the {self.design.check_model} model "
+                f"of the design aircraft (design.aircraft: mass {a.mass:g} kg, I_y "
+                f"{a.inertia_y:g} kg m^2); design.check_model chooses the check's model, "
+                f"design.aircraft.* the aircraft it is designed for") from None
 
     # -- views ------------------------------------------------------------------------
     def flat(self):

@@ -1,0 +1,94 @@
+"""swqa-compare: controllers side by side over scenarios, offline and through the graph.
+
+    swqa-compare [--laws lq px4 ardupilot trim] [--scenarios S1 S2 S2_stall S2_gust S2_real]
+                 [--graph] [--out DIR] [--update-doc docs/baselines.md]
+
+Flies every law over every scenario offline (swqa_core.analysis.comparison) and writes,
+in ``--out``: ``comparison.md`` (the controller-neutral metrics: no fall, altitude lost,
+max |alpha| and time above alpha0, time to 15 m/s in level flight and the X used, the
+thrust integral, max F/W, min F, final V and Gamma), ``comparison.json`` and one figure
+per scenario with the laws overlaid. ``--graph`` flies each pair through the ROS graph
+too (swqa-run's run_scenario, bags in DIR/bags) and reports, per pair, the largest
+difference between the graph's metrics and the offline ones. ``--update-doc`` rewrites
+the generated blocks of docs/baselines.md (the table and the sensitivity of each
+baseline to its autopilot defaults).
+"""
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from swqa_core.analysis.comparison import (LAWS, SCENARIOS, blocks, compare, figures,
+                                           sensitivity, table)
+from swqa_core.analysis.docblocks import update_blocks
+from swqa_core.analysis.transition import transition_metrics
+from swqa_core.errors import SwqaError
+
+__all__ = ["main", "graph_differences"]
+
+
+def graph_differences(results, out, say=print):
+    """Fly each (law, scenario) of ``results`` through the graph; {(law, name): largest
+    |graph - offline| over the metrics, or the run's failures}."""
+    from swqa_bag.bag_reader import read_bag
+    from swqa_bringup.bag_flight import flight_record
+    from swqa_bringup.runner import run_scenario
+    diffs = {}
+    for (law, name), (sc, _, offline) in results.items():
+        bag = Path(out) / "bags" / f"{name}_{law}"
+        run = run_scenario(sc, bag, say=lambda text: None)
+        try:
+            graph = transition_metrics(flight_record(read_bag(bag), sc), sc)
+        except (ValueError, OSError) as exc:
+            diffs[(law, name)] = f"no flight: {exc}"
+            continue
+        worst = max((abs(float(graph[k]) - float(offline[k])) for k in offline
+                     if not (isinstance(offline[k], float) and math.isnan(offline[k]))),
+                    default=0.0)
+        diffs[(law, name)] = worst
+        say(f"  {name:14s} {law:10s} graph vs offline: max |diff| {worst:.3g}"
+            + ("" if not run.failures else f"  (run: {run.failures[0].splitlines()[0]})"))
+    return diffs
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="swqa-compare", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--laws", nargs="+", default=list(LAWS))
+    parser.add_argument("--scenarios", nargs="+", default=list(SCENARIOS))
+    parser.add_argument("--graph", action="store_true", help="also fly each through the graph")
+    parser.add_argument("--out", default="bags/compare", help="output directory")
+    parser.add_argument("--update-doc", help="rewrite the generated blocks of this file")
+    parser.add_argument("--figures", help="write the figures here (default: --out)")
+    args = parser.parse_args(argv)
+    try:
+        results = compare(args.laws, args.scenarios)
+    except (SwqaError, FileNotFoundError) as exc:
+        print(f"swqa-compare: {exc}", file=sys.stderr)
+        return 2
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    lines = table(results)
+    print("\n".join(lines))
+    (out / "comparison.md").write_text("\n".join(lines) + "\n")
+    (out / "comparison.json").write_text(json.dumps(
+        {f"{name}/{law}": m for (law, name), (_, _, m) in results.items()}, indent=2))
+    for path in figures(results, args.figures or out):
+        print(path)
+    if args.update_doc:
+        update_blocks(args.update_doc, blocks(results, sensitivity()))
+    if args.graph:
+        diffs = graph_differences(results, out)
+        (out / "graph_vs_offline.json").write_text(json.dumps(
+            {f"{name}/{law}": d for (law, name), d in diffs.items()}, indent=2))
+        bad = {k: d for k, d in diffs.items() if not isinstance(d, float) or d > 1e-9}
+        if bad:
+            print(f"swqa-compare: {len(bad)} flights differ between graph and offline: "
+                  f"{sorted(bad)[:4]}", file=sys.stderr)
+            return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,144 @@
+"""Controllers side by side: the same scenarios flown by each law, judged by the
+controller-neutral metrics (analysis.transition), as tables and overlaid figures.
+
+``compare(laws, scenarios)`` flies every pair offline; ``sensitivity()`` flies the
+baselines with one parameter back to the autopilot's default. Both feed the generated
+blocks of docs/baselines.md (``blocks``), which swqa-compare rewrites and a test checks.
+"""
+
+import math
+
+import numpy as np
+
+from ..scenario import load_scenario
+from ..sim.simulate import simulate
+from .docblocks import markdown_table
+from .transition import transition_metrics
+
+__all__ = ["LAWS", "SCENARIOS", "SENSITIVITY", "fly", "compare", "sensitivity", "blocks",
+           "figures"]
+
+LAWS = ("lq", "px4", "ardupilot", "trim")
+SCENARIOS = ("S1", "S2", "S2_stall", "S2_gust", "S2_real")
+
+# One baseline parameter back to the autopilot's default, or to another telling value
+# (law, key under controller.<law>., value): docs/baselines.md says why each departs.
+SENSITIVITY = (
+    ("px4", "VT_F_TRANS_DUR", 5.0), ("px4", "MPC_Z_VEL_MAX_UP", 3.0),
+    ("px4", "FW_T_HRATE_FF", 0.3), ("px4", "FW_T_SPDWEIGHT", 1.0),
+    ("px4", "FW_T_PTCH_DAMP", 0.1), ("px4", "FW_P_TC", 0.4), ("px4", "FW_PSP_OFF", 0.0),
+    ("px4", "FW_PR_I", 0.5), ("px4", "transition_start", 0.0),
+    ("ardupilot", "transition_start", 0.5), ("ardupilot", "transition_start", 1.0),
+    ("ardupilot", "transition_start", 2.0), ("ardupilot", "Q_TAILSIT_ANGLE", 60.0),
+    ("ardupilot", "Q_TAILSIT_RAT_FW", 30.0), ("ardupilot", "Q_TAILSIT_RAT_FW", 90.0),
+    ("ardupilot", "TECS_PITCH_MAX", 15.0), ("ardupilot", "TECS_PITCH_MAX", 30.0),
+    ("ardupilot", "Q_WP_SPEED_UP", 2.5), ("ardupilot", "TECS_SPDWEIGHT", 1.0),
+    ("ardupilot", "TECS_CLMB_MAX", 5.0), ("ardupilot", "TECS_PTCH_DAMP", 0.3),
+    ("ardupilot", "PTCH2SRV_TCONST", 0.5),
+)
+
+_COLUMNS = (("no_fall", "no fall", None), ("altitude_lost", "alt. lost [m]", "{:.3f}"),
+            ("alpha_abs_max_deg", "max abs alpha [deg]", "{:.1f}"),
+            ("stall_time", "t above alpha0 [s]", "{:.2f}"),
+            ("time_to_level", "t to 15 m/s, level [s]", "{:.2f}"),
+            ("distance_to_level", "X used [m]", "{:.1f}"),
+            ("thrust_integral", "int F dt [N s]", "{:.1f}"),
+            ("max_thrust_over_weight", "max F/W", "{:.2f}"),
+            ("min_thrust", "min F [N]", "{:.2f}"), ("final_speed", "final V [m/s]", "{:.2f}"),
+            ("final_gamma_deg", "final Gamma [deg]", "{:.2f}"))
+
+
+def fly(law, scenario, overrides=None):
+    """(Scenario, SimulationResult, transition metrics) of ``law`` flying ``scenario``
+    (a name, a path or a resolved Scenario) offline."""
+    base = scenario if hasattr(scenario, "flat") else load_scenario(scenario)
+    sc = base.with_values({"controller.law": law, **(overrides or {})})
+    result = simulate(sc, design=None)
+    return sc, result, transition_metrics(result.record, sc)
+
+
+def compare(laws=LAWS, scenarios=SCENARIOS):
+    """{(law, scenario name): (Scenario, SimulationResult, metrics)}."""
+    return {(law, str(name)): fly(law, name) for name in scenarios for law in laws}
+
+
+def sensitivity(scenarios=("S1", "S2"), cases=SENSITIVITY):
+    """{(law, key, value, scenario name): metrics} of each one-parameter change."""
+    return {(law, key, value, name): fly(law, name, {f"controller.{law}.{key}": value})[2]
+            for law, key, value in cases for name in scenarios}
+
+
+def _cell(key, value, fmt):
+    if key == "no_fall":
+        return "yes" if value else "NO"
+    return "-" if isinstance(value, float) and math.isnan(value) else fmt.format(value)
+
+
+def table(results):
+    """The comparison table (markdown lines) of ``compare``'s results."""
+    rows = [[name, law] + [_cell(k, m[k], fmt) for k, _, fmt in _COLUMNS]
+            for (law, name), (_, _, m) in results.items()]
+    rows.sort(key=lambda r: (r[0], LAWS.index(r[1]) if r[1] in LAWS else 99))
+    return markdown_table(["scenario", "law"] + [label for _, label, _ in _COLUMNS], rows)
+
+
+def sensitivity_table(results):
+    """One row per change: the no-fall verdict and its margins (altitude against the
+    path, sink rate) and the final speed, in each scenario."""
+    cases = sorted({(law, key, value) for law, key, value, _ in results},
+                   key=lambda c: (SENSITIVITY.index(c) if c in SENSITIVITY else 99))
+    names = sorted({name for *_, name in results})
+    rows = []
+    for law, key, value in cases:
+        cells = []
+        for name in names:
+            m = results[(law, key, value, name)]
+            cells.append(f"{_cell('no_fall', m['no_fall'], None)}: altitude "
+                         f"{m['no_fall_altitude_margin']:+.2f} m, sink "
+                         f"{m['no_fall_climb_rate_margin']:+.2f} m/s, final V "
+                         f"{m['final_speed']:.1f} m/s")
+        rows.append([law, f"`{key}` = {value:g}"] + cells)
+    return markdown_table(["law", "change"] + names, rows)
+
+
+def blocks(results, sens):
+    """The generated blocks of docs/baselines.md."""
+    return {"comparison": table(results), "sensitivity": sensitivity_table(sens)}
+
+
+def figures(results, out):
+    """One PNG per scenario, the laws overlaid: altitude vs X, airspeed, angle of attack
+    and thrust vs t. Returns the paths written."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from pathlib import Path
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name in sorted({n for _, n in results}):
+        fig, axes = plt.subplots(2, 2, figsize=(12, 8), dpi=100)
+        for (law, n), (sc, res, _) in results.items():
+            if n != name:
+                continue
+            r = res.record
+            ax = axes[0, 0]
+            if law == "lq":
+                ax.plot(r.ref["X"], -r.ref["Z"], color="0.6", lw=3, alpha=0.6, label="path")
+            ax.plot(r.state[:, 0], -r.state[:, 1], label=law)
+            axes[0, 1].plot(r.t, np.hypot(r.state[:, 2], r.state[:, 3]), label=law)
+            axes[1, 0].plot(r.t, np.degrees(r.alpha), label=law)
+            axes[1, 1].plot(r.t, r.thrust, label=law)
+        titles = (("X [m]", "-Z [m]", "position"), ("t [s]", "V [m/s]", "airspeed"),
+                  ("t [s]", "alpha [deg]", "angle of attack"), ("t [s]", "F [N]", "thrust"))
+        for ax, (xl, yl, title) in zip(axes.ravel(), titles):
+            ax.set(xlabel=xl, ylabel=yl, title=f"{name}: {title}")
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=7)
+        axes[1, 0].set_ylim(-45, 60)
+        fig.tight_layout()
+        path = out / f"compare_{name}.png"
+        fig.savefig(path)
+        plt.close(fig)
+        written.append(path)
+    return written

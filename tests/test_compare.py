@@ -1,0 +1,57 @@
+"""swqa-compare: the table's metrics are those of the offline flights they come from, the
+graph flies the same numbers, and docs/baselines.md is current."""
+
+import json
+import math
+import os
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from swqa_core.analysis.comparison import blocks, compare, sensitivity
+from swqa_core.analysis.docblocks import stale_blocks
+from swqa_core.analysis.transition import transition_metrics
+from swqa_core.scenario import load_scenario
+from swqa_core.sim.simulate import simulate
+from swqa_graph.processes import executable
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _compare(tmp_path, *args):
+    env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
+    return subprocess.run([str(executable("swqa_bringup", "swqa-compare")), "--out",
+                           str(tmp_path), *args], capture_output=True, text=True,
+                          timeout=600, env=env)
+
+
+def test_table_metrics_are_the_offline_flights(tmp_path):
+    proc = _compare(tmp_path, "--laws", "lq", "px4", "--scenarios", "S1", "S2_gust")
+    assert proc.returncode == 0, proc.stderr
+    table = json.loads((tmp_path / "comparison.json").read_text())
+    assert sorted(table) == ["S1/lq", "S1/px4", "S2_gust/lq", "S2_gust/px4"]
+    for key, metrics in table.items():
+        name, law = key.split("/")
+        sc = load_scenario(name, overrides={"controller.law": law})
+        expected = transition_metrics(simulate(sc).record, sc)
+        for k, v in expected.items():
+            if isinstance(v, float) and math.isnan(v):
+                assert metrics[k] is None or math.isnan(metrics[k]), (key, k)
+            else:
+                assert metrics[k] == pytest.approx(v, rel=1e-12, abs=1e-12), (key, k)
+    for name in ("S1", "S2_gust"):
+        assert (tmp_path / f"compare_{name}.png").stat().st_size > 10_000
+    assert "| S1       | px4" in proc.stdout
+
+
+def test_graph_flies_the_offline_numbers(tmp_path):
+    proc = _compare(tmp_path, "--laws", "ardupilot", "--scenarios", "S1", "--graph")
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    diffs = json.loads((tmp_path / "graph_vs_offline.json").read_text())
+    assert list(diffs) == ["S1/ardupilot"] and diffs["S1/ardupilot"] <= 1e-9
+
+
+def test_baselines_doc_is_current():
+    stale = stale_blocks(ROOT / "docs" / "baselines.md", blocks(compare(), sensitivity()))
+    assert not stale, f"docs/baselines.md blocks {stale} are stale: run make docs"
