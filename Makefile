@@ -37,8 +37,11 @@ docs: reproduce
 	@$(ENV) swqa-scenario keys --update-doc docs/scenarios.md
 	@$(ENV) python -m swqa_core.analysis.models_report --update-doc docs/models.md \
 	    --figures docs/figures > /dev/null
+	@$(ENV) python -m swqa_core.campaign.examples --update-doc docs/campaigns.md \
+	    --figures docs/figures > /dev/null
 	@$(ENV) swqa-compare --update-doc docs/baselines.md --figures docs/figures \
 	    --out bags/compare > /dev/null
+	@$(ENV) swqa-latency --update-doc docs/latency.md --figures docs/figures > /dev/null
 
 # docs/figures: S1, S2, S3 flown through the graph, then the paper's Fig. 2 and Fig. 3.
 figures: setup

@@ -30,16 +30,15 @@ def main():
     parser.add_argument("--scenario", default="S2")
     args = parser.parse_args()
     sc = load_scenario(args.scenario)
-    model = sc.model()
-    path = sc.reference_path(model)
+    path = sc.reference_path()
     started = time.perf_counter()
     design = sc.controller_design(path)
     design_time = time.perf_counter() - started
-    simulate(sc, design, path, model)   # warm-up
+    simulate(sc, design=design, path=path)   # warm-up
     times = []
     for _ in range(args.runs):
         started = time.perf_counter()
-        simulate(sc, design, path, model)
+        simulate(sc, design=design, path=path)
         times.append(time.perf_counter() - started)
     median = statistics.median(times)
     flight = sc.simulation.duration

@@ -1,29 +1,37 @@
-"""SIL speed: lock-step wall time and real-time factor of S2 at 200 Hz and 1 kHz control,
-the real-time mode's achieved control period (p50/p99), and, in the same run, the
-middleware's lock-step limit: a two-process ping-pong round trip with the same executor.
+"""SIL speed, all in one run: the middleware's lock-step limit, the graph's lock-step
+real-time factor with and without the recorder, the start-up and shutdown cost of
+swqa-run, the real-time mode's period, the plant's compute per control period (S2 and
+S2_real), and the CDR codec against rosbags' serializer.
 
     python bench/sil.py [--repeats 3] [--dds-profile PATH|none]
 
-``--dds-profile`` runs the graph with another Fast DDS profile file than
-config/fastdds.xml (``none``: Fast DDS's own defaults), to measure what its short
-reliability timers cost.
+The limit of a lock-step step is one middleware round trip (two processes, serialized
+bytes, each side as the plant and the controller take them) plus the compute on the
+critical path (the plant's advance, measure and encode, the controller's decode, step
+and encode), measured here in one process. ``--dds-profile`` runs the graph with another
+Fast DDS profile than config/fastdds.xml (``none``: Fast DDS's own defaults).
 """
 
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
-from swqa_graph.processes import NodeProcess, domain_lease, ros_env
+from swqa_core.cli.scenario import ros_params_yaml
+from swqa_core.scenario import load_scenario
+from swqa_graph.processes import NodeProcess, domain_lease, executable, ros_env
 
 HERE = Path(__file__).resolve().parent
+PERIOD = 5e-3          # [s] 200 Hz
 
 
 def fly(scenario, *extra, dds_profile=None):
-    """Reference, controller, plant (no recorder); return the plant's summary."""
+    """Reference, controller, plant (no recorder); the plant's summary."""
     with domain_lease() as domain, tempfile.TemporaryDirectory() as logs:
         env = ros_env(domain)
         if dds_profile:
@@ -32,11 +40,13 @@ def fly(scenario, *extra, dds_profile=None):
                 Path(dds_profile).write_text(
                     '<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"/>\n')
             env["FASTRTPS_DEFAULT_PROFILES_FILE"] = dds_profile
-        common = ["-p", f"scenario:={scenario}", *extra]
-        nodes = [NodeProcess("reference", "swqa_reference", "reference_node",
-                             common + ["-p", "use_sim_time:=true"], env, logs),
-                 NodeProcess("controller", "swqa_controller", "controller_node",
-                             common + ["-p", "use_sim_time:=true"], env, logs)]
+        params = Path(logs) / "scenario_params.yaml"
+        params.write_text(ros_params_yaml(load_scenario(scenario)))
+        common = ["--params-file", str(params), *extra]
+        nodes = [NodeProcess("reference", "swqa_reference", "reference_node", common, env,
+                             logs),
+                 NodeProcess("controller", "swqa_controller", "controller_node", common,
+                             env, logs)]
         plant = NodeProcess("plant", "swqa_plant", "plant_node", common, env, logs)
         plant.wait(600)
         for node in nodes:
@@ -47,42 +57,88 @@ def fly(scenario, *extra, dds_profile=None):
     return json.loads(line.split(" ", 1)[1])
 
 
+def swqa_run(scenario="S2"):
+    """swqa-run as a user runs it: (its wall time [s], the plant's summary)."""
+    with tempfile.TemporaryDirectory() as bags:
+        out = Path(bags) / "summary.json"
+        env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
+        started = time.monotonic()
+        subprocess.run([str(executable("swqa_bringup", "swqa-run")), scenario, "--bag", "b",
+                        "--bags-dir", bags, "--json", str(out)], capture_output=True,
+                       check=True, env=env, timeout=300)
+        wall = time.monotonic() - started
+        return wall, json.loads(out.read_text())["plant"]
+
+
 def pingpong(*extra):
     out = subprocess.run([sys.executable, str(HERE / "pingpong.py"), "--rounds", "2000", *extra],
                          capture_output=True, text=True, timeout=120, check=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def critical_path_compute(scenario="S2", repeats=2000):
-    """Median wall time [s] of the work one lock-step step cannot overlap, done in this
-    process: the plant decodes the command, advances one period and encodes its state;
-    the controller decodes the state, steps the control law and encodes the command."""
-    import time
-    from swqa_core.scenario import load_scenario
+def critical_path_compute(scenario="S2", repeats=1000):
+    """Median wall times [s] of one lock-step step's compute, done in this process: the
+    plant decodes the command, advances one period, measures and encodes its states; the
+    controller decodes the measured state, steps its law and encodes the command.
+    Returns (the whole, the plant's advance + measure alone)."""
+    from swqa_core.control.factory import make_controller
     from swqa_core.sim.plant import PlantSimulator, initial_state
-    from swqa_graph.conversions import (command_cdr, decode_command, decode_plant_state,
-                                        msg_to_state, plant_state_cdr)
+    from swqa_graph.conversions import (command_cdr, decode_command, decode_measured_state,
+                                        measured_state_cdr, msg_to_state, plant_state_cdr)
     sc = load_scenario(scenario)
-    model, sim = sc.model(), sc.simulation
-    path = sc.reference_path(model)
-    plant = PlantSimulator(model, sc.disturbance(), sc.limits, sim.plant_rate,
-                           sim.control_rate, initial_state(path.sample(0.0)))
-    law = sc.controller_design().control_law(1.0 / sim.control_rate)
-    health = {"rejected": 0, "late": 0, "stale": False, "limited": False}
-    command = command_cdr(law.step(0.0, plant.state, path.sample(0.0)), 0, 0.0)
-    times = []
+    sim = sc.simulation
+    path = sc.reference_path()
+    plant = PlantSimulator(sc, initial_state(path.sample(0.0)))
+    law = make_controller(sc)
+    health = {"rejected": 0, "late": 0, "stale": False, "foreign": 0}
+    command = command_cdr(law.step(0.0, plant.measure(0), path.sample(0.0)), 0, 0.0)
+    whole, plant_only = [], []
     for n in range(min(repeats, sim.control_steps)):
         t, t1 = sim.tick_time(n), sim.tick_time(n + 1)
         ref = path.sample(t1)         # published ahead by the reference node: off the path
         start = time.perf_counter()
         cmd = decode_command(command)
-        applied = plant.advance(t, cmd.thrust, cmd.pitch_moment)[:2]
-        data = plant_state_cdr(n + 1, t1, plant.state, model.air_data(plant.state), applied,
-                               (0.0, 0.0), health)
-        state = decode_plant_state(data)
+        period = plant.advance(t, cmd.thrust, cmd.pitch_moment)
+        measured = plant.measure(n + 1)
+        mid = time.perf_counter()
+        data = measured_state_cdr(n + 1, t1, measured, n + 1)
+        plant_state_cdr(n + 1, t1, plant.state, plant.air_data(t1), plant.wind_at(t1), period,
+                        plant.disturbance_at(t1), health)
+        state = decode_measured_state(data)
         command = command_cdr(law.step(t1, msg_to_state(state), ref), n + 1, t1)
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+        whole.append(time.perf_counter() - start)
+        plant_only.append(mid - start)
+    return statistics.median(whole), statistics.median(plant_only)
+
+
+def codec_against_rosbags(repeats=2000):
+    """Median us to encode and decode a PlantState with swqa_graph.cdr and with rosbags."""
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+    from swqa_bag.definitions import message_definition
+    from swqa_graph.conversions import PLANT_STATE_CODEC
+    from swqa_msgs.msg import PlantState
+    store = get_typestore(Stores.ROS2_JAZZY)
+    store.register(get_types_from_msg(message_definition("swqa_msgs/msg/PlantState"),
+                                      "swqa_msgs/msg/PlantState"))
+    msg = PlantState(sequence=7, t=0.035, x=1.0, z=-2.0, thrust=16.0)
+    msg.header.frame_id = "earth"
+    record = PLANT_STATE_CODEC.from_msg(msg)
+    data = PLANT_STATE_CODEC.encode(record)
+    theirs = store.deserialize_cdr(data, "swqa_msgs/msg/PlantState")
+    assert store.serialize_cdr(theirs, "swqa_msgs/msg/PlantState") == data
+
+    def per_call(fn):
+        times = []
+        for _ in range(repeats):
+            start = time.perf_counter()
+            fn()
+            times.append(time.perf_counter() - start)
+        return statistics.median(times) * 1e6
+
+    return {"ours_encode": per_call(lambda: PLANT_STATE_CODEC.encode(record)),
+            "ours_decode": per_call(lambda: PLANT_STATE_CODEC.decode(data)),
+            "rosbags_encode": per_call(lambda: store.serialize_cdr(theirs, "swqa_msgs/msg/PlantState")),
+            "rosbags_decode": per_call(lambda: store.deserialize_cdr(data, "swqa_msgs/msg/PlantState"))}
 
 
 def main():
@@ -90,20 +146,18 @@ def main():
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--dds-profile", help="Fast DDS profile file for the graph, or none")
     args = parser.parse_args()
-    rt_msg = pingpong()
-    rt = pingpong("--raw")
-    print(f"middleware round trip (2 processes, events executor): median "
-          f"{rt_msg['median_ms']:.3f} ms, p99 {rt_msg['p99_ms']:.3f} ms with rclpy messages; "
-          f"median {rt['median_ms']:.3f} ms, p99 {rt['p99_ms']:.3f} ms with serialized bytes "
-          f"(as the nodes send)")
-    limit = 5e-3 / (rt["median_ms"] * 1e-3)
-    print(f"  -> lock-step limit at 200 Hz if a step cost one bytes round trip and no "
-          f"compute: RTF {limit:.1f}")
-    compute = critical_path_compute()
+    rt_msg, rt_raw, rt = pingpong(), pingpong("--raw"), pingpong("--attributed")
+    print(f"middleware round trip (2 processes): median {rt_msg['median_ms']:.3f} ms with "
+          f"rclpy messages, {rt_raw['median_ms']:.3f} ms with bytes, {rt['median_ms']:.3f} ms "
+          f"(p99 {rt['p99_ms']:.3f}) with bytes taken as the plant takes them")
+    compute, plant_s2 = critical_path_compute("S2")
+    _, plant_real = critical_path_compute("S2_real")
     floor = rt["median_ms"] * 1e-3 + compute
-    print(f"critical-path compute of one step (plant RK4 + controller + codec, one process): "
-          f"{compute * 1e3:.3f} ms\n  -> with the bytes round trip: {floor * 1e3:.3f} ms per "
-          f"step, lock-step limit at 200 Hz RTF {5e-3 / floor:.1f}")
+    limit = PERIOD / floor
+    print(f"critical-path compute of one step (S2): {compute * 1e3:.3f} ms -> with the round "
+          f"trip {floor * 1e3:.3f} ms per step: lock-step limit at 200 Hz RTF {limit:.1f}")
+    print(f"plant compute per control period (advance + measure): S2 {plant_s2 * 1e6:.1f} us, "
+          f"S2_real {plant_real * 1e6:.1f} us ({plant_real / plant_s2:.2f} x)")
     if args.dds_profile:
         print(f"graph Fast DDS profile: {args.dds_profile}")
     for label, extra in (("200 Hz", []), ("1 kHz", ["-p", "simulation.control_rate:=1000.0"])):
@@ -111,13 +165,24 @@ def main():
         rtf = statistics.median(r["realtime_factor"] for r in runs)
         wall = statistics.median(r["wall_time"] for r in runs)
         steps = runs[0]["periods"]
-        print(f"lock-step S2 at {label}: {steps} steps, wall {wall:.3f} s, real-time factor "
-              f"{rtf:.2f} (median of {args.repeats}); {wall / steps * 1e3:.3f} ms per step "
-              f"= {wall / steps / (rt['median_ms'] * 1e-3):.2f} round trips")
+        print(f"lock-step S2 at {label}, no recorder: {steps} steps, wall {wall:.3f} s, RTF "
+              f"{rtf:.2f} (median of {args.repeats}); {wall / steps * 1e3:.3f} ms per step = "
+              f"{wall / steps / (rt['median_ms'] * 1e-3):.2f} round trips")
+    runs = [swqa_run("S2") for _ in range(args.repeats)]
+    rtf = statistics.median(p["realtime_factor"] for _, p in runs)
+    overhead = statistics.median(wall - p["wall_time"] for wall, p in runs)
+    total = statistics.median(wall for wall, _ in runs)
+    print(f"swqa-run S2 (with the recorder): RTF {rtf:.2f} = {rtf / limit:.0%} of the limit "
+          f"measured above (target >= 60 %); whole command {total:.2f} s, of which start-up "
+          f"and shutdown {overhead:.2f} s (target <= 1.5 s) (medians of {args.repeats})")
     r = fly("S2", "-p", "mode:=realtime", dds_profile=args.dds_profile)
     print(f"real-time S2 at 200 Hz: wall {r['wall_time']:.3f} s, period p50 "
           f"{r['period_p50'] * 1e3:.3f} ms, p99 {r['period_p99'] * 1e3:.3f} ms, max "
           f"{r['period_max'] * 1e3:.3f} ms, late commands {r['late']}")
+    c = codec_against_rosbags()
+    print(f"PlantState CDR: swqa_graph.cdr encode {c['ours_encode']:.1f} us, decode "
+          f"{c['ours_decode']:.1f} us; rosbags serialize {c['rosbags_encode']:.1f} us, "
+          f"deserialize {c['rosbags_decode']:.1f} us")
 
 
 if __name__ == "__main__":

@@ -7,9 +7,22 @@
     sent while the reader side was still matching is repaired at once, not 3 s later
     (or never, when the writer exits first);
   - a reader answers a heartbeat at once (default 5 ms), which makes
-    wait_for_all_acked() a fast lock-step for the bag player.
+    wait_for_all_acked() a fast lock-step for the bag player;
+  - a participant announces itself every 0.25 s (default 3 s): one that starts while the
+    others are up often misses their answer to its first announcement and finds them only
+    at their next periodic one (3 of 10 late joins took 0.74-2.5 s here with the default;
+    docs/two-hosts.md).
 -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <participant profile_name="swqa_participant" is_default_profile="true">
+    <rtps>
+      <builtin>
+        <discovery_config>
+          <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+        </discovery_config>
+      </builtin>
+    </rtps>
+  </participant>
   <publisher profile_name="swqa_writer" is_default_profile="true">
     <times>
       <heartbeatPeriod><sec>0</sec><nanosec>1000000</nanosec></heartbeatPeriod>

@@ -41,8 +41,7 @@ def start_graph(graph, scenario, *plant_args, state_subscribers=1, extra=(), pro
     writers only, and a probe that matched the controller late could miss command 0.
     """
     common = ["--params-file", params_file(graph, scenario), *extra]
-    graph.start("reference", "swqa_reference", "reference_node", *common,
-                "-p", "use_sim_time:=true")
+    graph.start("reference", "swqa_reference", "reference_node", *common)
     graph.start("controller", "swqa_controller", "controller_node", *common)
     if probe is not None:
         waiting = [s for s in probe.subscriptions

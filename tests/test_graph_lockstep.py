@@ -19,7 +19,10 @@ def fly(graph, probe, scenario):
     n = scenario.simulation.control_steps
     assert probe.spin_until(lambda: plant.poll() is not None, 120), plant.output()[-2000:]
     assert plant.poll() == 0, plant.output()[-2000:]
-    probe.spin_until(lambda: len(commands) >= n + 1 and len(statuses) >= n + 1, 10)
+    # The plant exits once every reader acknowledged its last state: it is in the probe's
+    # queue, and taken here (with every command and status) before the graph stops.
+    probe.spin_until(lambda: len(states) >= n + 1 and len(commands) >= n + 1
+                     and len(statuses) >= n + 1, 10)
     graph.stop_all()
     return states, commands, statuses, plant
 

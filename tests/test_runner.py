@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from graph_helpers import wait_for_output
 from swqa_core.analysis.metrics import scenario_metrics
@@ -155,3 +156,28 @@ def test_runner_skips_a_domain_someone_else_is_on(tmp_path):
     assert f"ROS_DOMAIN_ID {first} skipped: DDS participants of someone else" in proc.stdout
     assert summary["domain"] == second
     assert summary["plant"]["foreign"] == 0 and summary["counts"]["/swqa/controller/command"] == 1001
+
+
+def test_a_campaign_flight_flies_again_through_the_graph(tmp_path):
+    """swqa-run --from-campaign DIR --flight K flies what the campaign flew: its metrics
+    equal the campaign's row to 1e-9."""
+    import pyarrow.parquet as pq
+    spec = tmp_path / "three.yaml"
+    spec.write_text(yaml.safe_dump({"base": "S2", "flights": 3, "seed": 11,
+                               "vary": {"aircraft.mass": {"uniform": [-0.1, 0.1],
+                                                          "relative": True}}}))
+    out = tmp_path / "campaign"
+    env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
+    proc = subprocess.run([str(executable("swqa_core", "swqa-campaign")), str(spec),
+                           "--out", str(out)], capture_output=True, text=True, timeout=300,
+                          env=env)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    row = {k: v[1] for k, v in pq.read_table(out / "flights.parquet").to_pydict().items()}
+    proc, summary = run(tmp_path, "--from-campaign", str(out), "--flight", "1", "--bag", "k1")
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    common = [k for k in summary["metrics"] if k in row and isinstance(row[k], (int, float))]
+    assert {"iae_y", "iae_dy", "no_fall_altitude_margin", "final_speed"} <= set(common)
+    for key in common:
+        assert summary["metrics"][key] == pytest.approx(row[key], rel=1e-9, abs=1e-9), key
+    assert summary["metrics"]["max_thrust_over_weight"] != pytest.approx(
+        offline_metrics(load_scenario("S2"))["max_thrust_over_weight"])   # mass varied

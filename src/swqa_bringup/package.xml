@@ -12,6 +12,7 @@
   <exec_depend>swqa_reference</exec_depend>
   <exec_depend>swqa_plant</exec_depend>
   <exec_depend>swqa_controller</exec_depend>
+  <exec_depend>swqa_link</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>swqa_msgs</exec_depend>
   <exec_depend>swqa_core</exec_depend>

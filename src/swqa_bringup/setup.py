@@ -20,6 +20,7 @@ setup(
         "swqa-run = swqa_bringup.runner:main",
         "swqa-replay-check = swqa_bringup.replay_check:main",
         "swqa-report = swqa_bringup.report:main",
+        "swqa-latency = swqa_bringup.latency_report:main",
         "swqa-compare = swqa_bringup.compare:main",
     ]},
 )

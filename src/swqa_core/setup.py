@@ -10,12 +10,13 @@ setup(
     name=package_name,
     version="0.1.0",
     packages=[package_name] + [f"{package_name}.{sub}" for sub in (
-        "model", "design", "control", "sim", "analysis", "scenario", "cli")],
+        "model", "design", "control", "sim", "analysis", "scenario", "cli", "campaign")],
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
         ("share/" + package_name + "/config", glob("../../config/*.yaml") + glob("../../config/*.xml")),
         ("share/" + package_name + "/config/scenarios", glob("../../config/scenarios/*.yaml")),
+        ("share/" + package_name + "/config/campaigns", glob("../../config/campaigns/*.yaml")),
     ],
     install_requires=["numpy", "scipy", "PyYAML"],
     zip_safe=True,
@@ -27,5 +28,6 @@ setup(
         "swqa-reproduce = swqa_core.analysis.reproduce:main",
         "swqa-simulate = swqa_core.cli.simulate:main",
         "swqa-scenario = swqa_core.cli.scenario:main",
+        "swqa-campaign = swqa_core.campaign.cli:main",
     ]},
 )

@@ -28,7 +28,7 @@ from swqa_bag.bag_reader import BagError, read_raw
 from swqa_bag.recorder_node import message_class
 from swqa_core.errors import ParameterError
 from swqa_graph.parameters import declare
-from swqa_graph.spin import run_node
+from swqa_graph.spin import exit_now, run_node
 
 __all__ = ["PlayerNode", "main", "qos_from_profiles"]
 
@@ -154,7 +154,7 @@ def play_once(node, executor):
 
 
 def main(args=None):
-    raise SystemExit(run_node(PlayerNode, args=args, name="player", body=play_once,
+    exit_now(run_node(PlayerNode, args=args, name="player", body=play_once,
                               executor_class=SingleThreadedExecutor))
 
 

@@ -1,9 +1,15 @@
-"""recorder: records topics of the graph to a rosbag2 MCAP bag, with raw subscriptions.
+"""recorder: records topics of the graph to a rosbag2 MCAP bag, from raw subscriptions.
 
 It waits for a publisher of every topic it is asked for, subscribes with a QoS matched
 to what the publishers offer (reliable and transient-local when they all are), and,
 once every subscription has matched, publishes a latched ``/swqa/recorder/ready`` so the
 plant can start: nothing is missed at the beginning.
+
+Its subscriptions are swqa_graph.rcl_reader RawReaders sharing one Wakeup, read by a
+loop of its own rather than an executor: each message comes with its receive and send
+times (the log and publish times of the bag), and after each wake-up the loop takes every
+pending message of every topic, at a fraction of an executor's cost per message
+(bench/record.py), which matters on a lock-step's two cores.
 
 SIGINT or SIGTERM: it keeps taking the messages received before the signal (each
 topic's queue is drained until a message received after the signal shows up on it, or
@@ -15,11 +21,7 @@ scenario) and exits 0.
 The resolved scenario the nodes announce on /swqa/scenario is recorded like any topic and
 also stored, with the project version, in metadata.yaml's custom_data
 (``swqa.resolved_scenario``, ``swqa.version``) and in an MCAP metadata record ``swqa``:
-a bag says by itself what was flown. The executor is the
-single-threaded one: the events executor cannot deliver message info (receive and send
-times) to a callback, and it takes one message per wait: after each wait the recorder
-takes every pending message of every subscription in one go (``take_pending``), which
-multiplies its throughput (bench/record.py).
+a bag says by itself what was flown.
 """
 
 import importlib
@@ -27,7 +29,6 @@ import json
 import time
 
 import rclpy
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Bool
@@ -38,7 +39,8 @@ from swqa_core.version import project_version
 from swqa_graph import topics
 from swqa_graph.cdr import CdrCodec, MalformedMessage
 from swqa_graph.parameters import declare, reject_undeclared
-from swqa_graph.spin import run_node, stop_requested
+from swqa_graph.rcl_reader import RawReader, Wakeup
+from swqa_graph.spin import exit_now, run_node, stop_requested
 
 # Types whose messages carry a ``sequence`` (one per tick): the recorder checks each
 # topic of these for gaps as it records.
@@ -47,6 +49,12 @@ _SEQUENCED = ("swqa_msgs/msg/ReferenceState", "swqa_msgs/msg/PlantState",
               "swqa_msgs/msg/ControllerStatus")
 
 __all__ = ["RecorderNode", "main"]
+
+# The recorder's history per topic. Discovery does not tell a publisher's history depth
+# (it reads 0), and a latched topic delivers its whole history at once when the recorder
+# matches (the reference: every tick of the flight): a deep keep-last history never drops
+# one, and costs nothing until samples wait in it (Fast DDS allocates as they come).
+_READER_DEPTH = 1_000_000
 
 
 def message_class(type_name):
@@ -65,7 +73,7 @@ class RecorderNode(Node):
         compression = declare(self, "compression", "lz4", "chunk compression: none, lz4, zstd")
         self.flush_period = declare(self, "flush_period", 0.5,
                                     "[s] a chunk is closed at least this often")
-        self.drain_idle = declare(self, "drain_idle", 0.3,
+        self.drain_idle = declare(self, "drain_idle", 0.1,
                                   "[s] on stop, quiet time that ends the drain")
         self.drain_max = declare(self, "drain_max", 5.0, "[s] on stop, longest drain")
         reject_undeclared(self)
@@ -82,7 +90,8 @@ class RecorderNode(Node):
             self.writer = BagWriter(bag, chunk_size=chunk_size, compression=compression)
         except FileExistsError as exc:
             raise ParameterError(f"parameter bag: {exc}") from None
-        self.subs = {}
+        self.wakeup = Wakeup()
+        self.readers = {}             # topic -> RawReader
         self.handlers = {}
         self.received = {t: 0 for t in self.topic_names}
         self.lost = {t: 0 for t in self.topic_names}
@@ -93,14 +102,14 @@ class RecorderNode(Node):
         self.last_wall = {}           # topic -> monotonic time of its last message
         self.ready_sent = False
         self.ready_pub = self.create_publisher(Bool, topics.RECORDER_READY, topics.LATCHED_QOS)
-        self.create_timer(0.02, self.discover)
-        self.create_timer(self.flush_period, self.writer.flush)
         self.get_logger().info(f"recording {', '.join(self.topic_names)} to {bag}")
 
     # -- discovery --------------------------------------------------------------------
     def discover(self):
+        """Subscribe to the topics whose publishers have appeared; send ready once all
+        have matched. Returns True when every topic is subscribed."""
         for topic in self.topic_names:
-            if topic in self.subs:
+            if topic in self.readers:
                 continue
             infos = self.get_publishers_info_by_topic(topic)
             if not infos:
@@ -110,34 +119,35 @@ class RecorderNode(Node):
             reliable = all(q.reliability == ReliabilityPolicy.RELIABLE for q in offered)
             latched = all(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in offered)
             qos = QoSProfile(
-                history=HistoryPolicy.KEEP_LAST, depth=max(1000, *(q.depth for q in offered)),
+                history=HistoryPolicy.KEEP_LAST, depth=_READER_DEPTH,
                 reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
                 durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
             self.writer.add_topic(topic, type_name, [qos_profile_dict(q) for q in offered])
-            self.handlers[topic] = self._callback(topic, type_name)
-            self.subs[topic] = self.create_subscription(
-                message_class(type_name), topic, self.handlers[topic], qos, raw=True)
+            self.handlers[topic] = self._handler(topic, type_name)
+            self.readers[topic] = RawReader(self, message_class(type_name), topic, qos,
+                                            self.wakeup)
             self.get_logger().info(f"subscribed {topic} [{type_name}]: "
                                    f"{topics.describe_qos(qos)}")
-        if not self.ready_sent and len(self.subs) == len(self.topic_names) and all(
-                s.get_publisher_count() > 0 for s in self.subs.values()):
+        complete = len(self.readers) == len(self.topic_names)
+        if not self.ready_sent and complete and all(
+                r.publisher_count() > 0 for r in self.readers.values()):
             self.ready_sent = True
             self.ready_pub.publish(Bool(data=True))
             self.get_logger().info("all publishers matched: ready")
+        return complete
 
-    def _callback(self, topic, type_name):
+    def _handler(self, topic, type_name):
         codec = CdrCodec(message_class(type_name)) if (
             type_name in _SEQUENCED or type_name == "std_msgs/msg/String") else None
         is_scenario = topic == topics.SCENARIO
 
-        def on_message(data, info):
+        def on_message(data, received_ns, source_ns):
             self.last_wall[topic] = time.monotonic()
-            if self.stop_ns is not None and info["received_timestamp"] > self.stop_ns:
+            if self.stop_ns is not None and received_ns > self.stop_ns:
                 self.after_stop.add(topic)
                 return
             self.received[topic] += 1
-            self.writer.write(topic, data, info["received_timestamp"],
-                              info["source_timestamp"], self.received[topic])
+            self.writer.write(topic, data, received_ns, source_ns, self.received[topic])
             if codec is None:
                 return
             try:
@@ -154,15 +164,15 @@ class RecorderNode(Node):
     def take_pending(self):
         """Take and record every message already waiting in the subscriptions."""
         taken = 0
-        for topic, sub in self.subs.items():
+        for topic, reader in self.readers.items():
             handler = self.handlers[topic]
-            with sub.handle:
-                while True:
-                    item = sub.handle.take_message(sub.msg_type, True)
-                    if item is None:
-                        break
-                    handler(*item)
-                    taken += 1
+            while True:
+                item = reader.take()
+                if item is None:
+                    break
+                data, _, received_ns, source_ns = item
+                handler(data, received_ns, source_ns)
+                taken += 1
         return taken
 
     def _check_sequence(self, topic, seq):
@@ -184,7 +194,7 @@ class RecorderNode(Node):
             return True
         return all(t in self.after_stop
                    or now - max(self.last_wall.get(t, 0.0), self.stop_wall) > self.drain_idle
-                   for t in self.subs)
+                   for t in self.readers)
 
     def report(self):
         written = {t: e["count"] for t, e in self.writer.topics.items()}
@@ -192,7 +202,7 @@ class RecorderNode(Node):
                 "topics": {t: {"received": self.received[t], "written": written.get(t, 0)}
                            for t in self.topic_names},
                 "lost": {t: n for t, n in self.lost.items() if n},
-                "missing": [t for t in self.topic_names if t not in self.subs],
+                "missing": [t for t in self.topic_names if t not in self.readers],
                 "scenarios": len(self.scenarios)}
 
     def close(self):
@@ -207,18 +217,35 @@ class RecorderNode(Node):
             self.writer.custom_data.update(stored)
             self.writer.add_metadata("swqa", stored)
         self.writer.close()
+        for reader in self.readers.values():
+            reader.close()
+        self.wakeup.close()
+
+
+_DISCOVERY_POLL = 0.02   # [s] how often the graph is asked for new publishers
 
 
 def record_until_signal(node, executor):
     """Record until SIGINT/SIGTERM, drain, close the bag, print the report."""
+    now = time.monotonic()
+    next_discovery, next_flush = now, now + node.flush_period
+    complete = False
     while not stop_requested() and rclpy.ok():
-        executor.spin_once(timeout_sec=0.05)
-        while node.take_pending():
-            pass
+        now = time.monotonic()
+        if now >= next_discovery and not complete:
+            executor.spin_once(timeout_sec=0)       # parameter services, nothing else
+            complete = node.discover()
+            next_discovery = now + _DISCOVERY_POLL
+        if now >= next_flush:
+            node.writer.flush()
+            next_flush = now + node.flush_period
+        if not node.take_pending():
+            deadline = next_flush if complete else min(next_flush, next_discovery)
+            node.wakeup.wait(min(deadline, time.monotonic() + 0.05))
     node.begin_stop()
     while not node.drained():
-        executor.spin_once(timeout_sec=0.01)
-        node.take_pending()
+        if not node.take_pending():
+            node.wakeup.wait(time.monotonic() + 0.01)
     node.close()
     report = node.report()
     for topic in report["missing"]:
@@ -229,8 +256,8 @@ def record_until_signal(node, executor):
 
 
 def main(args=None):
-    raise SystemExit(run_node(RecorderNode, args=args, name="recorder",
-                              body=record_until_signal, executor_class=SingleThreadedExecutor))
+    exit_now(run_node(RecorderNode, args=args, name="recorder",
+                              body=record_until_signal))
 
 
 if __name__ == "__main__":

@@ -80,8 +80,11 @@ def flight_record(contents, scenario):
     t_last, m_last = (scenario.actuators.apply(last.thrust, last.pitch_moment)[:2]
                       if last is not None else (np.nan, np.nan))
     modelled = not scenario.actuators.ideal
-    if modelled and len(cmds) < n + 1:
-        raise ValueError(f"bag {contents.path}: commands missing ({len(cmds)} of {n + 1})")
+    # Commanded thrust of sample i: what the plant was asked to hold over period i
+    # (PlantState i+1; a lost command on a lossy link leaves what the plant held); of
+    # the last sample, the command answering it (NaN if none came).
+    commanded = [states[s + 1].commanded_thrust for s in seqs[:-1]]
+    commanded.append(last.thrust if last is not None else np.nan)
     return FlightRecord(
         t=np.array([m.t for m in st]),
         state=np.array([[m.x, m.z, m.x_dot, m.z_dot, m.pitch, m.pitch_rate] for m in st]),
@@ -89,7 +92,7 @@ def flight_record(contents, scenario):
              for f in REF_FIELDS},
         thrust=np.array(thrust + [t_last]), moment=np.array(moment + [m_last]),
         wind=(np.array([[m.wind_x, m.wind_z] for m in st]) if scenario.wind.active else None),
-        commanded_thrust=(np.array([cmds[s].thrust for s in seqs]) if modelled else None),
+        commanded_thrust=np.array(commanded) if modelled else None,
         actual_thrust=(np.array([st[1].thrust] + [m.actual_thrust for m in st[1:]])
                        if modelled else None),
         alpha=np.array([m.angle_of_attack for m in st]))

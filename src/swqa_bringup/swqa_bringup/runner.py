@@ -2,8 +2,11 @@
 
     swqa-run S2 [--bag NAME] [--realtime] [--set section.key=value ...] [--domain N]
                 [--controller PACKAGE:EXECUTABLE | --controller PATH]
+                [--link measured|command:KEY=VALUE,... ...]
+    swqa-run --from-campaign DIR --flight K [the same options]
 
-Resolves the scenario once and hands every node the same resolved parameters file;
+Resolves the scenario once (or takes a campaign flight's resolved scenario: what the
+campaign flew offline) and hands every node the same resolved parameters file;
 starts the recorder, reference, controller and plant as separate processes from their
 installed executables (what ``ros2 run`` starts), with loopback-only discovery, on a
 ROS_DOMAIN_ID of the run's own (``--domain``, or an explicitly set ROS_DOMAIN_ID, is
@@ -17,6 +20,10 @@ fell; 2 for invalid arguments.
 (swqa_controller:trim_controller, the open-loop baseline, is the template); it gets the
 same parameters file, and ControllerStatus, which only our controller publishes, is then
 not expected.
+
+``--link`` puts a relay (swqa_link link_relay) with a delay, loss or reordering on the
+measured state or the command, and remaps its reader to it; syntax and judging:
+swqa_link.links (docs/latency.md).
 """
 
 import argparse
@@ -24,6 +31,7 @@ import json
 import os
 import re
 import shutil
+import subprocess
 import sys
 import time
 from datetime import datetime
@@ -36,16 +44,18 @@ from swqa_core.analysis.metrics import scenario_metrics
 from swqa_core.analysis.summary import format_metrics
 from swqa_core.cli.scenario import ros_params_yaml
 from swqa_core.errors import SwqaError
-from swqa_core.scenario import load_scenario, to_yaml
+from swqa_core.scenario import load_scenario, nested, to_yaml
 from swqa_graph import names
 from swqa_graph.domains import DomainBusy, domain_lease
 from swqa_graph.exit_codes import ExitCode
 from swqa_graph.processes import (NodeProcess, clean_shared_memory, executable,
-                                  resolve_executable, ros_env)
+                                  resolve_executable, ros_env, stop_together)
+from swqa_link.links import (explained_rejections, explained_topics, link_failures,
+                             link_summary_lines, parse_links)
 
 __all__ = ["main", "run_scenario", "RunResult", "explicit_domain"]
 
-_POLL = 0.05       # [s] how often the runner looks at its nodes
+_POLL = 0.02       # [s] how often the runner looks at its nodes
 
 
 def _last_line(text, tag):
@@ -65,6 +75,7 @@ class RunResult:
         self.recorder = None
         self.exit_codes = {}
         self.domain = None
+        self.links = {}         # link name -> the relay's report
 
 
 def explicit_domain(value=None):
@@ -76,12 +87,15 @@ def explicit_domain(value=None):
 
 
 def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None,
-                 log_dir=None, stop_grace=10.0, controller=None, domain=None, say=print):
+                 log_dir=None, stop_grace=10.0, controller=None, domain=None, say=print,
+                 links=(), node_process=NodeProcess):
     """Fly the resolved ``scenario`` through the graph into ``bag_dir``; a RunResult.
 
     ``controller``: None for swqa_controller/controller_node, else the path of another
     controller executable (see resolve_executable). ``domain``: a ROS_DOMAIN_ID to use
-    (None: lease a free one). ``say``: where the start-up lines go.
+    (None: lease a free one). ``say``: where the start-up lines go. ``links``: LinkSpecs
+    (swqa_link.links.parse_links) of the relays to insert. ``node_process``: the class that
+    starts each node (NodeProcess; a test may run them in network namespaces).
     """
     result = RunResult(bag_dir)
     log_dir = Path(log_dir or result.bag.parent / f".{result.bag.name}_logs")
@@ -93,30 +107,50 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
     common = ["--params-file", str(params)]
     ours = controller is None
     recorded = [t for t in names.GRAPH_TOPICS if ours or t != names.STATUS]
+    recorded += [s.link.output for s in links]          # what the remapped readers read
+    remaps = {"controller": [], "plant": []}
+    for spec in links:
+        remaps[spec.link.reader] += spec.remap()
     controller = controller or executable("swqa_controller", "controller_node")
     with domain_lease(domain, report=say) as leased:
         result.domain = leased
         say(f"swqa-run: ROS_DOMAIN_ID={leased} (watch it live with this ROS_DOMAIN_ID and "
             f"ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST)")
         env = ros_env(leased)
-        recorder = NodeProcess("recorder", "swqa_bag", "recorder", [
+        recorder = node_process("recorder", "swqa_bag", "recorder", [
             "-p", f"bag:={result.bag}", "-p", f"topics:={json.dumps(recorded)}"], env, log_dir)
         others = [
-            NodeProcess("reference", "swqa_reference", "reference_node",
-                        common + ["-p", "use_sim_time:=true"], env, log_dir),
-            NodeProcess("controller", None, str(controller), common, env, log_dir),
+            node_process("reference", "swqa_reference", "reference_node", common, env,
+                        log_dir),
+            node_process("controller", None, str(controller), common + remaps["controller"],
+                        env, log_dir),
         ]
-        plant = NodeProcess("plant", "swqa_plant", "plant_node", common + [
+        relays = {s.link.name: node_process(f"link_{s.link.name}", "swqa_link", "link_relay",
+                                           s.relay_args(), env, log_dir) for s in links}
+        # The measured state's readers: the recorder and the controller, or the relay in
+        # its place (which subscribes once the controller reads the link's topic).
+        plant = node_process("plant", "swqa_plant", "plant_node", common + remaps["plant"] + [
             "-p", f"mode:={'realtime' if realtime else 'lock_step'}",
             "-p", "expected_state_subscribers:=1", "-p", "expected_measured_subscribers:=2",
             "-p", "wait_for_recorder:=true"], env, log_dir)
-        nodes = [recorder, *others, plant]
+        nodes = [recorder, *relays.values(), *others, plant]
         _supervise(result, nodes, plant, timeout, progress)
         killed = False
-        for node in [plant, *others, recorder]:
-            code = node.stop(stop_grace)
-            killed |= code == -9
-            result.exit_codes.setdefault(node.label, code)
+        # Stopped in waves along the data's way: a relay delivers what it holds before its
+        # reader stops; the recorder last, once every writer has flushed what it sent.
+        to_controller = [relays[s.link.name] for s in links if s.link.reader == "controller"]
+        to_plant = [relays[s.link.name] for s in links if s.link.reader == "plant"]
+        # The plant ends by itself once it has flown (its summary line): it is given the
+        # time to flush and exit while the others stop, and signalled only if it hangs.
+        if plant.poll() is None and "SWQA_PLANT_SUMMARY" in plant.tail():
+            try:
+                plant.proc.wait(stop_grace)
+            except subprocess.TimeoutExpired:
+                pass
+        for wave in ([plant, *to_controller], [*others, *to_plant], [recorder]):
+            for node, code in zip(wave, stop_together(wave, stop_grace)):
+                killed |= code == -9
+                result.exit_codes.setdefault(node.label, code)
         if killed:
             clean_shared_memory()
     for node in nodes:
@@ -126,18 +160,28 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
                                    + node.output()[-2000:])
     result.plant = _last_line(plant.output(), "SWQA_PLANT_SUMMARY")
     result.recorder = _last_line(recorder.output(), "SWQA_RECORDER_REPORT")
+    result.links = {name: _last_line(relay.output(), "SWQA_LINK_REPORT")
+                    for name, relay in relays.items()}
     if result.recorder is None:
         result.failures.append("the recorder gave no report")
         return result
-    result.failures += plant_failures(result.plant)
+    explained = explained_topics(links)         # gaps a lossy link was asked to make
+    plant_summary = result.plant and dict(result.plant, rejected=max(
+        0, result.plant["rejected"] - explained_rejections(links, result.links)))
+    result.failures += plant_failures(plant_summary)
     contents = read_bag(result.bag)
     result.counts = {t: contents.count(t) for t in contents.messages}
-    result.failures += recorder_failures(result.recorder, to_yaml(scenario),
+    recorder_report = dict(result.recorder, lost={
+        t: n for t, n in result.recorder.get("lost", {}).items() if t not in explained})
+    result.failures += recorder_failures(recorder_report, to_yaml(scenario),
                                          stored_scenario_text(contents))
+    for spec in links:
+        result.failures += link_failures(spec, result.links[spec.link.name], result.counts)
     sim = scenario.simulation
-    result.failures += tick_topic_failures(
-        contents, [t for t in names.TICK_TOPICS if t in recorded], sim.control_steps,
-        sim.control_rate)
+    ticks = [t for t in (*names.TICK_TOPICS, *(s.link.output for s in links))
+             if t in recorded and t not in explained]
+    result.failures += tick_topic_failures(contents, ticks, sim.control_steps,
+                                           sim.control_rate)
     try:
         record = flight_record(contents, scenario)
     except ValueError as exc:
@@ -150,10 +194,11 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
 
 
 def _supervise(result, nodes, plant, timeout, progress):
-    """Wait for the plant to finish; stop early when another node dies or on timeout."""
+    """Wait for the plant to finish (its summary line, or its exit); stop early when
+    another node dies or on timeout."""
     started = time.monotonic()
     shown = -1.0
-    while plant.poll() is None:
+    while plant.poll() is None and "SWQA_PLANT_SUMMARY" not in plant.tail():
         if time.monotonic() - started > timeout:
             result.failures.append(f"timeout: the plant did not finish in {timeout:g} s")
             return
@@ -164,14 +209,14 @@ def _supervise(result, nodes, plant, timeout, progress):
                                        f"{node.poll()}:\n{node.output()[-2000:]}")
         if result.failures:
             return
-        match = re.findall(r"SWQA_PROGRESS ([0-9.]+) ([0-9.]+)", plant.output()[-400:])
+        match = re.findall(r"SWQA_PROGRESS ([0-9.]+) ([0-9.]+)", plant.tail(400))
         if match and progress is not None and float(match[-1][0]) != shown:
             shown = float(match[-1][0])
             progress(shown, float(match[-1][1]))
         time.sleep(_POLL)
 
 
-def summary_lines(scenario, result):
+def summary_lines(scenario, result, links=()):
     lines = [f"== {scenario.name} through the ROS graph (ROS_DOMAIN_ID {result.domain}): "
              f"bag {result.bag}"]
     if result.metrics:
@@ -190,12 +235,18 @@ def summary_lines(scenario, result):
         for topic, c in result.recorder["topics"].items():
             lines.append(f"  {topic:34s} {c['received']:6d} / {c['written']:6d} / "
                          f"{result.counts.get(topic, 0):6d}")
+    for spec in links:
+        lines += link_summary_lines(spec, result.links.get(spec.link.name))
     return lines
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="swqa-run", description=__doc__.split("\n\n")[0])
-    parser.add_argument("scenario", help="scenario name under config/scenarios/ or YAML path")
+    parser.add_argument("scenario", nargs="?",
+                        help="scenario name under config/scenarios/ or YAML path")
+    parser.add_argument("--from-campaign", metavar="DIR",
+                        help="fly a flight of this campaign's results instead (with --flight)")
+    parser.add_argument("--flight", type=int, metavar="K", help="the campaign's flight K")
     parser.add_argument("--bag", help="bag name under --bags-dir (default <scenario>_<time>)")
     parser.add_argument("--bags-dir", default="bags", help="where bags go (default: bags)")
     parser.add_argument("--realtime", action="store_true", help="pace the plant by the wall clock")
@@ -208,15 +259,30 @@ def main(argv=None):
     parser.add_argument("--json", help="also write the summary as JSON to this path")
     parser.add_argument("--controller", metavar="PACKAGE:EXECUTABLE|PATH",
                         help="fly this controller instead of swqa_controller:controller_node")
+    parser.add_argument("--link", action="append", default=[], metavar="NAME:KEY=VALUE,...",
+                        help="relay the measured state or the command through a link "
+                        "(repeatable): measured:delay_ticks=2 in lock-step, "
+                        "measured:delay=0.01,jitter=0.002,loss=0.05 in real time [s]")
     args = parser.parse_args(argv)
+    if (args.scenario is None) == (args.from_campaign is None) or \
+            (args.from_campaign is not None) != (args.flight is not None):
+        parser.error("give a scenario, or --from-campaign DIR --flight K")
     try:
-        scenario = load_scenario(args.scenario, sets=args.set)
+        if args.from_campaign is not None:
+            from swqa_core.campaign.results import campaign_flight_scenario
+            scenario = campaign_flight_scenario(args.from_campaign, args.flight)
+            if args.set:
+                scenario = load_scenario(nested(scenario.flat()), sets=args.set)
+        else:
+            scenario = load_scenario(args.scenario, sets=args.set)
         controller = resolve_executable(args.controller) if args.controller else None
         domain = explicit_domain(args.domain)
+        links = parse_links(args.link, args.realtime)
     except (SwqaError, FileNotFoundError, ValueError) as exc:
         print(f"swqa-run: {exc}", file=sys.stderr)
         return ExitCode.BAD_INPUT
-    name = args.bag or f"{Path(args.scenario).stem}_{datetime.now():%Y%m%d_%H%M%S}"
+    stem = Path(args.scenario).stem if args.scenario else scenario.name
+    name = args.bag or f"{stem}_{datetime.now():%Y%m%d_%H%M%S}"
     bag_dir = Path(args.bags_dir) / name
     if bag_dir.exists():
         if not args.overwrite:
@@ -239,18 +305,19 @@ def main(argv=None):
     try:
         result = run_scenario(scenario, bag_dir, args.realtime, args.timeout, progress,
                               controller=controller, domain=domain,
-                              say=lambda text: print(text, flush=True))
+                              say=lambda text: print(text, flush=True), links=links)
     except DomainBusy as exc:
         print(f"swqa-run: {exc}", file=sys.stderr)
         return ExitCode.BAD_INPUT
     if tty:
         print()
-    print("\n".join(summary_lines(scenario, result)))
+    print("\n".join(summary_lines(scenario, result, links)))
     if args.json:
         Path(args.json).write_text(json.dumps({
             "scenario": scenario.name, "bag": str(bag_dir), "domain": result.domain,
             "metrics": result.metrics, "plant": result.plant, "recorder": result.recorder,
-            "counts": result.counts, "failures": result.failures}, indent=2))
+            "counts": result.counts, "links": result.links,
+            "failures": result.failures}, indent=2))
     if result.failures:
         print("FAILED: " + "\n        ".join(result.failures), file=sys.stderr)
         return ExitCode.FAILED

@@ -52,7 +52,7 @@ class ControllerNode(Node):
         self.create_subscription(MeasuredState, topics.MEASURED_STATE, self.on_state,
                                  topics.DATA_QOS, raw=True)
         self.create_subscription(ReferenceState, topics.REFERENCE, self.on_reference,
-                                 topics.DATA_QOS, raw=True)
+                                 topics.reference_qos(self.sim.control_steps + 1), raw=True)
         announce_scenario(self, sc)
         if self.design is not None:
             m = self.design.margins

@@ -8,12 +8,13 @@ It is also the template for swapping in a controller of your own (``swqa-run S1
 --controller my_pkg:my_controller``); the protocol with the plant is:
 
 - subscribe ``/swqa/plant/measured_state`` (MeasuredState: what the sensors report) and
-  ``/swqa/reference`` (ReferenceState,
-  published ahead of the sim clock, so the reference of tick n is there before the state);
+  ``/swqa/reference`` (ReferenceState: the reference node publishes every tick at start-up,
+  latched, so the reference of tick n is there long before the state; subscribe with a
+  history that holds them all, swqa_graph.topics.reference_qos);
 - publish one ``/swqa/controller/command`` (ControlCommand) per state, with
   ``sequence`` = the state's ``sequence``; in lock-step the plant waits for it and
   rejects (and counts) any other sequence or a non-finite value;
-- QoS: swqa_graph.topics.DATA_QOS (reliable, transient local, depth 1000);
+- QoS: swqa_graph.topics.DATA_QOS (reliable, transient local, depth 1000) otherwise;
 - be the only publisher of the command topic: the plant takes commands from the one
   publisher it matched at the start and ignores (and counts) any other.
 
@@ -35,8 +36,10 @@ class TrimController(Node):
         self.references = {}    # sequence -> ReferenceState waiting for its state
         self.pub = self.create_publisher(ControlCommand, topics.COMMAND, topics.DATA_QOS)
         self.create_subscription(MeasuredState, topics.MEASURED_STATE, self.on_state, topics.DATA_QOS)
+        # The reference node publishes the whole path at start-up: a history for every
+        # tick of a long flight (10 min at 200 Hz) keeps the first ticks (topics.reference_qos).
         self.create_subscription(ReferenceState, topics.REFERENCE, self.on_reference,
-                                 topics.DATA_QOS)
+                                 topics.reference_qos(120_001))
         self.get_logger().info("open loop: trim of the reference only, no feedback")
 
     def on_state(self, msg):

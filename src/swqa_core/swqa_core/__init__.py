@@ -10,8 +10,11 @@ Layout (one folder per part of the problem):
   control/     control laws as steppers with explicit state
   sim/         the tick clock, the plant simulator, the offline closed loop
   analysis/    metrics, the no-fall criterion, summaries, the reproduction report
+  batch.py     one formula for one flight (floats) or many ((F,) arrays): ``xp``, ``stack``
+  campaign/    swqa-campaign: many flights of a scenario with keys varied, and reports
   cli/         swqa-simulate, swqa-reproduce, swqa-scenario
 
-Imports numpy, scipy and PyYAML only. Import what you use from its module
+Imports numpy, scipy and PyYAML only (campaign/ also pyarrow, Dask, tqdm and matplotlib,
+where it uses them). Import what you use from its module
 (``from swqa_core.scenario import load_scenario``); this package imports nothing eagerly.
 """

@@ -23,6 +23,7 @@ use it.
 
 import dataclasses
 import difflib
+import functools
 import math
 import typing
 from dataclasses import dataclass, field
@@ -88,11 +89,12 @@ def section(cls, doc, follows=None):
                                                                  "follows": follows}})
 
 
+@functools.lru_cache(maxsize=None)
 def _fields(cls):
+    """((field, type hint), ...) of the keys and sections of ``cls``."""
     hints = typing.get_type_hints(cls)
-    for f in dataclasses.fields(cls):
-        if not f.metadata.get("swqa_internal"):
-            yield f, hints[f.name]
+    return tuple((f, hints[f.name]) for f in dataclasses.fields(cls)
+                 if not f.metadata.get("swqa_internal"))
 
 
 def keys(cls, prefix="", follows=None):

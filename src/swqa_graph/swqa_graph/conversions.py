@@ -11,6 +11,7 @@ step. A decoded message is a Record with the message's top-level field names, so
 import math
 
 from builtin_interfaces.msg import Time
+from rosgraph_msgs.msg import Clock
 from swqa_msgs.msg import (ControlCommand, ControllerStatus, MeasuredState, PlantState,
                            ReferenceState)
 
@@ -23,12 +24,13 @@ __all__ = ["stamp", "reference_to_msg", "msg_to_reference", "plant_state_to_msg"
            "measured_state_to_msg", "msg_to_state", "reference_cdr", "plant_state_cdr",
            "measured_state_cdr", "command_cdr", "status_cdr", "decode_reference",
            "decode_plant_state", "decode_measured_state", "decode_command",
-           "decode_or_reject", "MalformedMessage"]
+           "decode_or_reject", "clock_cdr", "MalformedMessage"]
 
 REFERENCE_CODEC = CdrCodec(ReferenceState)
 PLANT_STATE_CODEC = CdrCodec(PlantState)
 MEASURED_STATE_CODEC = CdrCodec(MeasuredState)
 COMMAND_CODEC = CdrCodec(ControlCommand)
+CLOCK_CODEC = CdrCodec(Clock)
 STATUS_CODEC = CdrCodec(ControllerStatus)
 
 decode_reference = REFERENCE_CODEC.decode
@@ -48,6 +50,12 @@ def decode_or_reject(decode, data, reject, what):
 def _stamp_ns(t):
     ns = int(round(t * 1e9))
     return ns // 1_000_000_000, ns % 1_000_000_000
+
+
+def clock_cdr(t):
+    """The rosgraph_msgs/Clock bytes of sim time t [s]."""
+    sec, nanosec = _stamp_ns(t)
+    return CLOCK_CODEC.encode(CLOCK_CODEC.Record(clock_sec=sec, clock_nanosec=nanosec))
 
 
 def stamp(t):

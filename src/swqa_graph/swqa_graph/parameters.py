@@ -72,13 +72,18 @@ def declare_scenario(node):
     except FileNotFoundError as exc:
         raise ParameterError(f"parameter scenario: {exc}") from None
     defaults = base.flat()
-    given = {}
-    for key in scenario_keys().values():
-        default = defaults[key.name]
-        value = _declare(node, key.name, list(default) if isinstance(default, tuple) else default,
-                         _descriptor(key))
-        if key.name in node._parameter_overrides:   # rclpy keeps the -p / params-file values
-            given[key.name] = value
+    keys = scenario_keys()
+    entries = [(name, list(v) if isinstance(v, tuple) else v, _descriptor(keys[name]))
+               for name, v in defaults.items()]
+    try:        # one call: one parameter event for all of them, not one per key
+        node.declare_parameters("", entries)
+    except (InvalidParameterTypeException, InvalidParameterValueException,
+            ParameterException) as exc:
+        text, _, name = str(exc).rpartition(": ")   # rclpy ends its messages with the name
+        raise ParameterError(f"parameter {name}: {text}" if text else f"parameter {exc}") \
+            from None
+    given = {name: node.get_parameter(name).value for name in defaults
+             if name in node._parameter_overrides}   # rclpy keeps the -p / params-file values
     if not given:
         return base
     return load_scenario(name if name else {}, overrides=given, override_source="ROS parameter")

@@ -8,12 +8,13 @@ run's own (swqa_graph.domains). Executables are found the way ``ros2 run`` finds
 import os
 import signal
 import subprocess
+import time
 from pathlib import Path
 
 from swqa_graph.domains import domain_lease  # noqa: F401  (re-exported for the tools)
 
 __all__ = ["domain_lease", "ros_env", "executable", "resolve_executable", "NodeProcess",
-           "clean_shared_memory"]
+           "stop_together", "clean_shared_memory"]
 
 
 def ros_env(domain, base=None):
@@ -90,22 +91,40 @@ class NodeProcess:
 
     def stop(self, timeout=10.0):
         """SIGINT, then SIGTERM, then SIGKILL; return the exit code."""
-        for sig, wait in ((signal.SIGINT, timeout), (signal.SIGTERM, 3.0),
-                          (signal.SIGKILL, 3.0)):
-            if self.proc.poll() is not None:
-                break
-            self.send(sig)
-            try:
-                self.proc.wait(wait)
-            except subprocess.TimeoutExpired:
-                continue
-        self._log.close()
-        return self.proc.returncode
+        return stop_together([self], timeout)[0]
 
     def output(self):
         if not self._log.closed:
             self._log.flush()
         return self.log_path.read_text(errors="replace")
+
+    def tail(self, size=4096):
+        """The last ``size`` bytes of the output (cheap to poll)."""
+        with open(self.log_path, "rb") as log:
+            log.seek(0, os.SEEK_END)
+            log.seek(max(log.tell() - size, 0))
+            return log.read().decode(errors="replace")
+
+
+def stop_together(nodes, timeout=10.0):
+    """Stop ``nodes`` at once: SIGINT to all, then SIGTERM, then SIGKILL to those still
+    running after ``timeout`` (then 3 s); return their exit codes, in order. Nodes that
+    stop independently of each other stop in the time of the slowest, not of the sum."""
+    for sig, wait in ((signal.SIGINT, timeout), (signal.SIGTERM, 3.0), (signal.SIGKILL, 3.0)):
+        running = [n for n in nodes if n.proc.poll() is None]
+        if not running:
+            break
+        for node in running:
+            node.send(sig)
+        deadline = time.monotonic() + wait
+        for node in running:
+            try:
+                node.proc.wait(max(deadline - time.monotonic(), 0.0))
+            except subprocess.TimeoutExpired:
+                continue
+    for node in nodes:
+        node._log.close()
+    return [n.proc.returncode for n in nodes]
 
 
 def clean_shared_memory():

@@ -20,7 +20,7 @@ from swqa_core.errors import SwqaError
 from swqa_graph.exit_codes import ExitCode
 from swqa_graph.processes import project_dds_profile
 
-__all__ = ["run_node", "spin_until_finished", "stop_requested", "main_wrapper",
+__all__ = ["run_node", "spin_until_finished", "stop_requested", "main_wrapper", "exit_now",
            "use_project_dds_profile"]
 
 FLUSH_TIMEOUT = 2.0   # [s] longest wait for the readers' acknowledgements at the end
@@ -35,6 +35,7 @@ def use_project_dds_profile():
 
 
 _STOP = threading.Event()
+_SPIN_TIMEOUT = 0.02   # [s] the longest a stop signal waits to be seen
 
 
 def stop_requested():
@@ -51,7 +52,7 @@ def spin_until_finished(node, executor):
     """The default body: spin until a stop signal, shutdown or ``node.finished``;
     ``node.exit_code``."""
     while rclpy.ok() and not _STOP.is_set() and not getattr(node, "finished", False):
-        executor.spin_once(timeout_sec=0.05)
+        executor.spin_once(timeout_sec=_SPIN_TIMEOUT)
     return getattr(node, "exit_code", 0)
 
 
@@ -108,5 +109,16 @@ def _flush_publishers(node, timeout=FLUSH_TIMEOUT):
 
 
 def main_wrapper(factory, name, **options):
-    """Entry-point helper: ``sys.exit(run_node(factory, name=name, **options))``."""
-    sys.exit(run_node(factory, name=name, **options))
+    """Entry point of a node: ``run_node``, then ``exit_now`` with its exit code."""
+    exit_now(run_node(factory, name=name, **options))
+
+
+def exit_now(code):
+    """End the process once the node is cleaned up: flush the output and leave without
+    the interpreter's teardown, which took 0.25 s here (module finalization and the
+    middleware's static objects) and is on the critical path of every run's shutdown.
+    Everything that must outlive the process (the bag, the logs, the readers'
+    acknowledgements) is done by then."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(int(code))

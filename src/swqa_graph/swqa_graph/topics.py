@@ -3,7 +3,8 @@
 Data topics are RELIABLE (lock-step must never lose a message) and TRANSIENT_LOCAL with a
 history of ``HISTORY_DEPTH``: a subscriber whose match completes a little after the first
 messages (discovery is asynchronous) still receives them, so the start of a run is never
-missed, and a reader may fall that many samples behind before it loses any.
+missed, and a reader may fall that many samples behind before it loses any. The
+reference, published whole at start-up, keeps every tick (``reference_qos``).
 /clock is published with the same history, so a reliable recorder keeps every tick (with
 a history of 1 a busy reader could lose samples, which are replaced before it takes
 them); the rclpy time source subscribes to it BEST_EFFORT and volatile, which is
@@ -18,13 +19,24 @@ from swqa_graph.names import (CLOCK, COMMAND, GRAPH_TOPICS, HISTORY_DEPTH,  # no
                               SCENARIO, STATUS, TICK_TOPICS)
 
 __all__ = ["REFERENCE", "PLANT_STATE", "MEASURED_STATE", "COMMAND", "STATUS", "CLOCK",
-           "SCENARIO", "RECORDER_READY", "DATA_QOS", "CLOCK_QOS", "LATCHED_QOS",
+           "SCENARIO", "RECORDER_READY", "DATA_QOS", "CLOCK_QOS", "LATCHED_QOS", "reference_qos",
            "GRAPH_TOPICS", "TICK_TOPICS", "HISTORY_DEPTH", "describe_qos"]
 
 DATA_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=HISTORY_DEPTH,
                       reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
 CLOCK_QOS = DATA_QOS
+
+
+def reference_qos(ticks):
+    """The reference's QoS: latched like the data topics, with a history of every tick of a
+    flight (``ticks``; at least HISTORY_DEPTH), since the reference node publishes the
+    whole path at start-up. Its readers use the same, so none drops the first ticks."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=max(HISTORY_DEPTH, ticks),
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
 LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                          reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)

@@ -15,7 +15,9 @@ the answer is in; ``realtime`` advances on the wall clock, holding the last vali
 when the answer is late. With no valid command for ``command_timeout`` wall seconds the
 failsafe applies (``hover``: thrust m g, zero moment; ``hold``: the last valid command)
 and the state is marked stale; in lock-step the plant then advances on its own, once per
-``command_timeout``, so a dead controller cannot hang the run.
+``command_timeout``, so a dead controller cannot hang the run. In lock-step the first
+command may take ``first_command_timeout`` (the start timeout): the controller may still
+be matching the plant's topics, which are latched, so its answer comes.
 
 Times are wall-clock seconds (``time.monotonic``); the node passes them in.
 """
@@ -88,6 +90,7 @@ class CommandArbiter:
     failsafe: str                  # hover | hold
     hover: tuple                   # (thrust [N], moment [N m]) that holds the weight
     realtime_factor: float = 1.0
+    first_command_timeout: float = None   # [s] wall time for the first command (lock-step)
     tick: int = 0                  # the measured state the plant waits an answer for
     controller: Publisher = None
     rejected: int = 0
@@ -178,12 +181,20 @@ class CommandArbiter:
         period boundary, or the watchdog."""
         if self.mode == "realtime":     # staleness is judged at each period boundary
             return self.next_tick_wall
-        return self.last_valid_wall + self.command_timeout
+        return self.last_valid_wall + self._timeout()
+
+    def _timeout(self):
+        """The watchdog's: until the first valid command, ``first_command_timeout`` (the
+        controller may still be matching the plant's topics; they are latched, so its
+        answer comes), then ``command_timeout``."""
+        if self.last_valid is None and self.first_command_timeout is not None:
+            return max(self.first_command_timeout, self.command_timeout)
+        return self.command_timeout
 
     def on_time(self, now):
         """Called at or after ``deadline()``; True when the plant should advance now (the
         command to hold is then ``command()``)."""
-        timed_out = now - self.last_valid_wall >= self.command_timeout
+        timed_out = now - self.last_valid_wall >= self._timeout()
         if timed_out:
             self.stale = True
         if self.mode == "realtime":
@@ -195,7 +206,7 @@ class CommandArbiter:
             return True
         if timed_out:               # lock-step: the controller is silent; go on without it
             self.late += 1
-            self.log.append(f"no valid command for {self.command_timeout:g} s: failsafe")
+            self.log.append(f"no valid command for {self._timeout():g} s: failsafe")
             self.last_valid_wall = now
             return True
         return False

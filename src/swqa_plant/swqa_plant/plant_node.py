@@ -8,7 +8,7 @@ scenario's sensors), the true PlantState, and /clock.
 
 What to apply and when to advance is decided by swqa_plant.arbiter (ROS-free): the start
 gate, one controller only, sequence checks, the watchdog and the failsafe. This node
-wires it: it reads commands through an AttributedReader (each message with its
+wires it: it reads commands through a RawReader (each message with its
 publisher's GID), waits for them with a deadline (the next real-time period or the
 watchdog), and publishes. It runs its own loop rather than timers, so the watchdog fires
 at its deadline, not at the next poll. Modes: ``lock_step`` (advance when the answer to
@@ -28,8 +28,9 @@ from swqa_msgs.msg import ControlCommand, MeasuredState, PlantState
 from swqa_core.errors import SwqaError
 from swqa_core.sim.plant import PlantSimulator, initial_state
 from swqa_graph import topics
-from swqa_graph.attributed import AttributedReader
-from swqa_graph.conversions import (decode_command, measured_state_cdr, plant_state_cdr, stamp)
+from swqa_graph.rcl_reader import RawReader
+from swqa_graph.conversions import (clock_cdr, decode_command, measured_state_cdr,
+                                    plant_state_cdr)
 from swqa_graph.exit_codes import ExitCode
 from swqa_graph.parameters import declare, declare_scenario, reject_undeclared
 from swqa_graph.scenario_topic import announce_scenario
@@ -52,7 +53,8 @@ class PlantNode(Node):
         self.arbiter = CommandArbiter(
             mode=self.mode, control_period=1.0 / sim.control_rate,
             command_timeout=self.command_timeout, failsafe=self.failsafe,
-            hover=(sc.aircraft.weight, 0.0), realtime_factor=self.realtime_factor)
+            hover=(sc.aircraft.weight, 0.0), realtime_factor=self.realtime_factor,
+            first_command_timeout=self.start_timeout)
         self.gate = StartGate(
             expected={"state subscribers": self.expected_state_subscribers,
                       "measured-state subscribers": self.expected_measured_subscribers,
@@ -70,7 +72,7 @@ class PlantNode(Node):
         self.measured_pub = self.create_publisher(MeasuredState, topics.MEASURED_STATE,
                                                   topics.DATA_QOS)
         self.clock_pub = self.create_publisher(Clock, topics.CLOCK, topics.CLOCK_QOS)
-        self.commands = AttributedReader(self, ControlCommand, topics.COMMAND, topics.DATA_QOS)
+        self.commands = RawReader(self, ControlCommand, topics.COMMAND, topics.DATA_QOS)
         if self.wait_for_recorder:
             self.create_subscription(Bool, topics.RECORDER_READY, self.on_recorder_ready,
                                      topics.LATCHED_QOS)
@@ -106,7 +108,7 @@ class PlantNode(Node):
         self.start_timeout = declare(self, "start_timeout", 30.0,
                                      "[s] how long to wait for the graph before giving up")
         self.start_settle = declare(
-            self, "start_settle", 0.2,
+            self, "start_settle", 0.05,
             "[s] wait after the graph is complete, so readers finish matching too")
         checks = [("mode", self.mode in MODES, f"one of {', '.join(MODES)}"),
                   ("failsafe", self.failsafe in FAILSAFES, f"one of {', '.join(FAILSAFES)}")]
@@ -188,7 +190,7 @@ class PlantNode(Node):
             if item is None:
                 return took
             took = True
-            data, gid, _ = item
+            data, gid = item[:2]
             if self.finished:
                 continue
             try:
@@ -242,7 +244,7 @@ class PlantNode(Node):
         self.state_pub.publish(plant_state_cdr(
             n, t, state, self.plant.air_data(t), self.plant.wind_at(t), self.period,
             self.plant.disturbance_at(t), health))
-        self.clock_pub.publish(Clock(clock=stamp(t)))
+        self.clock_pub.publish(clock_cdr(t))
         if n % self.progress_every == 0:
             print(f"SWQA_PROGRESS {t:.3f} {self.sim.duration:.3f}", flush=True)
 

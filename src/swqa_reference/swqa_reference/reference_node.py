@@ -1,20 +1,21 @@
-"""reference_node: publishes the take-off reference and trim, one ReferenceState per
-control tick of the sim clock.
+"""reference_node: publishes the take-off reference and trim, one ReferenceState per control
+tick, all of them at start-up.
 
-The reference is a pure function of time (swqa_core ReferencePath, on the design model
-of the scenario), so the node may
-publish ahead of the clock: on each /clock message it publishes every tick up to
-``lookahead`` ticks past the clock. A controller then never waits for the reference.
+The reference is a pure function of time (swqa_core ReferencePath, on the design model of
+the scenario), so the node publishes every tick's sample, t_0 .. t_N, as soon as it
+starts, on a latched topic whose history holds them all (topics.reference_qos): a
+controller holds the reference of tick n long before the state of tick n, and during the
+flight the reference costs the graph nothing (no clock to follow, no message per tick on
+the lock-step's two cores). The node then stays up, so a late subscriber still gets the
+whole path, until it is stopped.
 """
 
 from rclpy.node import Node
-from rosgraph_msgs.msg import Clock
 from swqa_msgs.msg import ReferenceState
 
-from swqa_core.errors import ParameterError
 from swqa_graph import topics
 from swqa_graph.conversions import reference_cdr
-from swqa_graph.parameters import declare, declare_scenario, reject_undeclared
+from swqa_graph.parameters import declare_scenario, reject_undeclared
 from swqa_graph.scenario_topic import announce_scenario
 from swqa_graph.spin import main_wrapper
 
@@ -23,33 +24,18 @@ class ReferenceNode(Node):
     def __init__(self):
         super().__init__("swqa_reference")
         self.scenario = declare_scenario(self)
-        self.lookahead = declare(self, "lookahead", 2,
-                                 "[ticks] how far ahead of /clock the reference is published")
-        if self.lookahead < 0:
-            raise ParameterError(f"parameter lookahead must be an integer >= 0, "
-                                 f"got {self.lookahead!r}")
         reject_undeclared(self)
-        self.path = self.scenario.reference_path()
+        path = self.scenario.reference_path()
         sim = self.scenario.simulation
-        self.last_tick = sim.control_steps
-        self.next_tick = 0
-        self.pub = self.create_publisher(ReferenceState, topics.REFERENCE, topics.DATA_QOS)
-        self.create_subscription(Clock, topics.CLOCK, self.on_clock, topics.CLOCK_QOS)
+        ticks = sim.control_steps + 1
+        qos = topics.reference_qos(ticks)
+        self.pub = self.create_publisher(ReferenceState, topics.REFERENCE, qos)
+        for n in range(ticks):
+            self.pub.publish(reference_cdr(path.sample(sim.tick_time(n)), n))
         announce_scenario(self, self.scenario)
         self.get_logger().info(
-            f"scenario {self.scenario.name}: {self.last_tick + 1} ticks at "
-            f"{sim.control_rate:g} Hz, lookahead {self.lookahead}; {topics.REFERENCE} QoS "
-            f"{topics.describe_qos(topics.DATA_QOS)}")
-
-    def on_clock(self, msg):
-        sim = self.scenario.simulation
-        now = msg.clock.sec + msg.clock.nanosec * 1e-9
-        current = int(round(now * sim.control_rate))
-        upto = min(current + self.lookahead, self.last_tick)
-        while self.next_tick <= upto:
-            n = self.next_tick
-            self.pub.publish(reference_cdr(self.path.sample(sim.tick_time(n)), n))
-            self.next_tick += 1
+            f"scenario {self.scenario.name}: published all {ticks} ticks at "
+            f"{sim.control_rate:g} Hz; {topics.REFERENCE} QoS {topics.describe_qos(qos)}")
 
 
 def main(args=None):

@@ -2,7 +2,9 @@
 and of the plant's models (docs/models.md): time in stall, wind, commanded and actual thrust.
 
 The same function evaluates an offline simulation and a flight read back from a bag, so
-the two summaries agree by construction when the flights agree.
+the two summaries agree by construction when the flights agree; and the flights of a
+campaign (swqa_core.campaign): a record of F flights has the flight first in every series
+((F, n+1, ...)), a stacked model (swqa_core.batch) and gives (F,) arrays per metric.
 
 No-fall criterion (docs/no-fall.md). With altitude h = -Z:
   1. the altitude never drops more than ``altitude_tolerance`` [m] below the reference;
@@ -14,12 +16,12 @@ U-bar = m (g - d2Z-bar/dt2) the upward force the reference needs, is reported as
 G there is the flight-path angle of the air-relative velocity (lift and drag act on it).
 """
 
-import math
 import typing
 from dataclasses import dataclass
 
 import numpy as np
 
+from ..batch import ARRAY, stack
 from ..schema import param
 
 __all__ = ["NoFallCriterion", "FlightRecord", "flight_metrics", "scenario_metrics", "REF_FIELDS"]
@@ -47,7 +49,8 @@ class FlightRecord:
     wind (n+1, 2) [m/s] the wind (w_x, w_z) at each sample (None: still air);
     commanded_thrust (n+1,) [N] as the controller asked; actual_thrust (n+1,) [N] what the
     body felt at each sample (the actuator model's output); alpha (n+1,) [rad] the plant's
-    own angle of attack.
+    own angle of attack. A record of F flights has the flight first: state (F, n+1, 6),
+    thrust (F, n+1), ...; t and ref are the flights' common clock and reference.
     """
 
     t: np.ndarray
@@ -61,91 +64,113 @@ class FlightRecord:
     alpha: typing.Optional[np.ndarray] = None
 
     def output(self):
-        """y = [x^, z^] (n+1, 2) and dy/dt (n+1, 2) in each sample's frame (III.10)."""
+        """y = [x^, z^] (n+1, 2) and dy/dt (n+1, 2) in each sample's frame (III.10)
+        ((F, n+1, 2) for F flights)."""
         r = self.ref
         c, s = np.cos(r["frame_angle"]), np.sin(r["frame_angle"])
-        ex, ez = self.state[:, 0] - r["X"], self.state[:, 1] - r["Z"]
-        evx, evz = self.state[:, 2] - r["X_dot"], self.state[:, 3] - r["Z_dot"]
-        y = np.column_stack([c * ex - s * ez, s * ex + c * ez])
-        dy = np.column_stack([c * evx - s * evz, s * evx + c * evz])
+        st = self.state
+        ex, ez = st[..., 0] - r["X"], st[..., 1] - r["Z"]
+        evx, evz = st[..., 2] - r["X_dot"], st[..., 3] - r["Z_dot"]
+        y = np.stack([c * ex - s * ez, s * ex + c * ez], axis=-1)
+        dy = np.stack([c * evx - s * evz, s * evx + c * evz], axis=-1)
         return y, dy
 
 
 def _trapezoid(values, t):
-    return float(np.sum(0.5 * (values[1:] + values[:-1]) * np.diff(t)))
+    """Trapezoidal integral over the last axis of ``values`` sampled at ``t``."""
+    return np.sum(0.5 * (values[..., 1:] + values[..., :-1]) * np.diff(t), axis=-1)
+
+
+def _per_flight(value):
+    """A float, or an (F,) array of flights, as a column against (F, n) series."""
+    return np.asarray(value)[..., None]
+
+
+def _value(x):
+    """A float for one flight, the (F,) array for F."""
+    x = np.asarray(x)
+    return x.item() if x.ndim == 0 else x
 
 
 def flight_metrics(record, model, t_N, criterion=NoFallCriterion()):
-    """Metrics of one flight as a flat dict of floats (angles in degrees where named _deg).
+    """Metrics of one flight as a flat dict of floats (angles in degrees where named _deg);
+    of F flights (a record with the flight first, a stacked model and criterion) a dict
+    of (F,) arrays.
 
     ``model`` (LongitudinalModel) gives the weight, the air data and the stall angle
     (``model.aero.alpha0``). Besides the paper's metrics: ``stall_time`` [s], the time
     with |alpha| > alpha0 (each period counted by its starting sample),
-    ``alpha_abs_max_deg``; with a wind series ``wind_{x,z}_{min,max}`` [m/s] and
-    ``final_airspeed``; with commanded and actual thrust series
-    ``{commanded,actual}_thrust_{min,max}`` [N]. ``final_speed`` and ``final_gamma_deg``
-    are of the inertial velocity (the path's V and Gamma).
+    ``alpha_abs_max_deg``; ``altitude_lost`` [m], max(h(0) - h(t), 0); with a wind series
+    ``wind_{x,z}_{min,max}`` [m/s] and ``final_airspeed``; with commanded and actual
+    thrust series ``{commanded,actual}_thrust_{min,max}`` [N]. ``final_speed`` and
+    ``final_gamma_deg`` are of the inertial velocity (the path's V and Gamma).
     """
     t, st, r = record.t, record.state, record.ref
+    if model.xp is not ARRAY:
+        model = stack([model])          # the air data of every sample at once
     y, dy = record.output()
-    winds = record.wind if record.wind is not None else [(0.0, 0.0)] * len(t)
-    air = [model.air_data(tuple(s), tuple(w)) for s, w in zip(st, winds)]
-    alpha = record.alpha if record.alpha is not None else np.array([a.alpha for a in air])
-    gamma = np.array([a.flight_path for a in air])
-    lift = np.array([a.lift for a in air])
-    drag = np.array([a.drag for a in air])
-    final_speed = math.hypot(st[-1, 2], st[-1, 3])
-    final_gamma = math.atan2(-st[-1, 3], st[-1, 2])
-    applied = slice(0, len(t) - 1)
-    thrust = record.thrust[applied]
+    if record.wind is not None:
+        winds = (record.wind[..., 0].T, record.wind[..., 1].T)
+    else:
+        winds = (0.0, 0.0)
+    # Samples along the first axis, flights along the last (the stacked model's).
+    air = model.air_data(tuple(st[..., i].T for i in range(6)), winds)
+    alpha = record.alpha if record.alpha is not None else air.alpha.T
+    gamma, lift, drag = air.flight_path.T, air.lift.T, air.drag.T
+    final_speed = np.hypot(st[..., -1, 2], st[..., -1, 3])
+    final_gamma = np.arctan2(-st[..., -1, 3], st[..., -1, 2])
+    thrust = record.thrust[..., :-1]
     felt = record.actual_thrust if record.actual_thrust is not None else record.thrust
-    weight = model.params.weight
-    h, h_ref = -st[:, 1], -r["Z"]
-    climb = -st[:, 3]
-    upward = (felt * np.sin(st[:, 4]) + lift * np.cos(gamma) - drag * np.sin(gamma))
-    upward_ref = model.params.mass * (model.params.gravity - r["Z_ddot"])
-    alt_margin = float(np.min(h - h_ref)) + criterion.altitude_tolerance
-    rate_margin = float(np.min(climb)) + criterion.sink_rate_tolerance
-    start_margin = float(np.min(h - h[0])) + criterion.altitude_tolerance
+    params = model.params
+    weight = params.weight
+    h, h_ref = -st[..., 1], -r["Z"]
+    climb = -st[..., 3]
+    upward = (felt * np.sin(st[..., 4]) + lift * np.cos(gamma) - drag * np.sin(gamma))
+    upward_ref = _per_flight(params.mass) * (_per_flight(params.gravity) - r["Z_ddot"])
+    alt_margin = np.min(h - h_ref, axis=-1) + criterion.altitude_tolerance
+    rate_margin = np.min(climb, axis=-1) + criterion.sink_rate_tolerance
+    start_margin = np.min(h - h[..., :1], axis=-1) + criterion.altitude_tolerance
     late = t >= 0.5
-    above = np.abs(alpha[applied]) > math.radians(model.aero.alpha0)
+    above = np.abs(alpha[..., :-1]) > _per_flight(np.radians(model.aero.alpha0))
     out = {
-        "iae_y": _trapezoid(np.linalg.norm(y, axis=1), t) / t_N,
-        "iae_dy": _trapezoid(np.linalg.norm(dy, axis=1), t) / t_N,
+        "iae_y": _trapezoid(np.linalg.norm(y, axis=-1), t) / t_N,
+        "iae_dy": _trapezoid(np.linalg.norm(dy, axis=-1), t) / t_N,
         # |e| read as the sum of absolute values: a reading of (V.7), docs/reproduction.md
-        "iae_y_l1": _trapezoid(np.abs(y).sum(axis=1), t) / t_N,
-        "iae_dy_l1": _trapezoid(np.abs(dy).sum(axis=1), t) / t_N,
-        "no_fall": bool(alt_margin >= 0 and rate_margin >= 0 and start_margin >= 0),
+        "iae_y_l1": _trapezoid(np.abs(y).sum(axis=-1), t) / t_N,
+        "iae_dy_l1": _trapezoid(np.abs(dy).sum(axis=-1), t) / t_N,
+        "no_fall": (alt_margin >= 0) & (rate_margin >= 0) & (start_margin >= 0),
         "no_fall_altitude_margin": alt_margin,
         "no_fall_climb_rate_margin": rate_margin,
         "no_fall_start_altitude_margin": start_margin,
-        "vertical_force_margin": float(np.min((upward - upward_ref)[applied]) / weight),
-        "max_thrust_over_weight": float(np.max(thrust) / weight),
-        "min_thrust": float(np.min(thrust)),
-        "alpha_min_deg": math.degrees(float(np.min(alpha))),
-        "alpha_max_deg": math.degrees(float(np.max(alpha))),
-        "alpha_min_after_0_5s_deg": math.degrees(float(np.min(alpha[late]))),
-        "alpha_max_after_0_5s_deg": math.degrees(float(np.max(alpha[late]))),
+        "vertical_force_margin": np.min((upward - upward_ref)[..., :-1], axis=-1) / weight,
+        "max_thrust_over_weight": np.max(thrust, axis=-1) / weight,
+        "min_thrust": np.min(thrust, axis=-1),
+        "max_thrust": np.max(thrust, axis=-1),
+        "alpha_min_deg": np.degrees(np.min(alpha, axis=-1)),
+        "alpha_max_deg": np.degrees(np.max(alpha, axis=-1)),
+        "alpha_min_after_0_5s_deg": np.degrees(np.min(alpha[..., late], axis=-1)),
+        "alpha_max_after_0_5s_deg": np.degrees(np.max(alpha[..., late], axis=-1)),
         "final_speed": final_speed,
-        "final_gamma_deg": math.degrees(final_gamma),
-        "altitude_change": float(h[-1] - h[0]),
-        "max_position_error": float(np.max(np.linalg.norm(y, axis=1))),
+        "final_gamma_deg": np.degrees(final_gamma),
+        "altitude_change": h[..., -1] - h[..., 0],
+        "altitude_lost": np.maximum(np.max(h[..., :1] - h, axis=-1), 0.0),
+        "max_position_error": np.max(np.linalg.norm(y, axis=-1), axis=-1),
         "duration": float(t[-1] - t[0]),
-        "stall_time": float(np.sum(np.diff(t)[above])),
-        "alpha_abs_max_deg": math.degrees(float(np.max(np.abs(alpha)))),
+        "stall_time": np.sum(np.diff(t) * above, axis=-1),
+        "alpha_abs_max_deg": np.degrees(np.max(np.abs(alpha), axis=-1)),
     }
     if record.wind is not None:
         for i, axis in enumerate("xz"):
-            out[f"wind_{axis}_min"] = float(np.min(record.wind[:, i]))
-            out[f"wind_{axis}_max"] = float(np.max(record.wind[:, i]))
-        out["final_airspeed"] = float(air[-1].speed)
+            out[f"wind_{axis}_min"] = np.min(record.wind[..., i], axis=-1)
+            out[f"wind_{axis}_max"] = np.max(record.wind[..., i], axis=-1)
+        out["final_airspeed"] = air.speed[-1]
     for name in ("commanded_thrust", "actual_thrust"):
         series = getattr(record, name)
         if series is not None:
-            values = series[applied] if name == "commanded_thrust" else series
-            out[f"{name}_min"] = float(np.min(values))
-            out[f"{name}_max"] = float(np.max(values))
-    return out
+            values = series[..., :-1] if name == "commanded_thrust" else series
+            out[f"{name}_min"] = np.min(values, axis=-1)
+            out[f"{name}_max"] = np.max(values, axis=-1)
+    return {key: _value(value) for key, value in out.items()}
 
 
 def scenario_metrics(record, scenario):

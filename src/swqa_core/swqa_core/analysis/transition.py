@@ -4,7 +4,7 @@ whether or not it tracks the paper's path (swqa-compare, docs/baselines.md).
 With altitude h = -Z, airspeed V = |(dX/dt, dZ/dt)| and path angle Gamma of the inertial
 velocity (still air; with wind the plant's air data differ, these do not):
 
-- ``altitude_lost``: max(h(0) - h(t), 0) over the flight [m];
+- ``altitude_lost``: max(h(0) - h(t), 0) over the flight [m] (analysis.metrics);
 - ``time_to_level``: the first t from which, to the end, |V - VN| <= ``speed_band`` and
   |Gamma| < ``gamma_band`` (NaN if the flight never settles) [s]; ``distance_to_level``
   the X travelled by then (NaN likewise) [m];
@@ -49,7 +49,6 @@ def transition_metrics(record, scenario, speed_band=SPEED_BAND, gamma_band_deg=G
     as a flat dict."""
     base = scenario_metrics(record, scenario)
     st, t = record.state, record.t
-    h = -st[:, 1]
     speed = np.hypot(st[:, 2], st[:, 3])
     gamma = np.degrees(np.arctan2(-st[:, 3], st[:, 2]))
     settled = _settled_from((np.abs(speed - scenario.path.VN) <= speed_band)
@@ -57,7 +56,6 @@ def transition_metrics(record, scenario, speed_band=SPEED_BAND, gamma_band_deg=G
     applied = record.thrust[:-1]
     out = {key: base[key] for key in NEUTRAL_KEYS + MARGIN_KEYS if key in base}
     out.update(
-        altitude_lost=float(max(np.max(h[0] - h), 0.0)),
         time_to_level=float(t[settled]) if settled is not None else math.nan,
         distance_to_level=float(st[settled, 0] - st[0, 0]) if settled is not None else math.nan,
         thrust_integral=float(np.sum(applied * np.diff(t))))

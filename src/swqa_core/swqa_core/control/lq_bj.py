@@ -8,16 +8,16 @@ At each control instant t_n the stepper maps (t_n, measured state, ReferenceSamp
 and advances the Beard-Jones filter state x^ over one control period, discretized
 exactly with y held (zero-order hold). The command's parts are ``trim`` (F-bar, Tq-bar),
 ``feedback`` (-F x) and ``rejection`` (u^); its phase is ``track``. The same object runs
-in the offline simulator and inside the controller node.
+in the offline simulator and inside the controller node; stacked (swqa_core.batch), it
+steps F flights of one design at once (states (6, F)).
 """
 
 import math
 from typing import NamedTuple
 
 import numpy as np
-from scipy.linalg import expm
 
-from ..model.dynamics import wrap_angle
+from ..batch import SCALAR, wrap_angle
 from ..errors import ParameterError
 from ..design.linear_model import output_matrix
 from .base import Command, Controller
@@ -28,16 +28,17 @@ __all__ = ["ControlLaw", "LQCommand", "LQDetails", "ControlOutput", "incremental
 FRAME_SWITCH_POLICIES = ("keep", "rotate")
 
 
-def incremental_state(state, ref):
+def incremental_state(state, ref, xp=SCALAR):
     """x (6,) of (III.13): errors from ``ref`` rotated into the frame ``ref.frame_angle``.
 
     ``state`` = (X, Z, dX/dt, dZ/dt, Theta, dTheta/dt); theta error wrapped to (-pi, pi].
+    With ``xp`` ARRAY the components may be (F,) arrays: x is (6, F).
     """
-    c, s = math.cos(ref.frame_angle), math.sin(ref.frame_angle)
+    c, s = xp.cos(ref.frame_angle), xp.sin(ref.frame_angle)
     ex, ez = state[0] - ref.X, state[1] - ref.Z
     evx, evz = state[2] - ref.X_dot, state[3] - ref.Z_dot
-    return np.array([c * ex - s * ez, c * evx - s * evz, s * ex + c * ez, s * evx + c * evz,
-                     wrap_angle(state[4] - ref.theta), state[5] - ref.theta_rate])
+    return xp.vector([c * ex - s * ez, c * evx - s * evz, s * ex + c * ez, s * evx + c * evz,
+                      wrap_angle(state[4] - ref.theta, xp), state[5] - ref.theta_rate])
 
 
 class LQDetails(NamedTuple):
@@ -96,6 +97,8 @@ class ControlLaw(Controller):
         frame).
     """
 
+    xp = SCALAR
+
     def __init__(self, gain, control_period, bj_filter=None, frame_switch="keep"):
         if not (control_period > 0.0 and math.isfinite(control_period)):
             raise ParameterError(f"control_period must be positive, got {control_period!r}")
@@ -114,6 +117,7 @@ class ControlLaw(Controller):
             aug = np.zeros((n + 2, n + 2))
             aug[:n, :n] = bj_filter.a_y
             aug[:n, n:] = bj_filter.b_y
+            from scipy.linalg import expm   # here, not at import: start-up of nodes that never filter
             disc = expm(aug * self.control_period)
             self._phi = disc[:n, :n]
             self._gamma = disc[:n, n:]
@@ -128,31 +132,35 @@ class ControlLaw(Controller):
     def step(self, t, state, ref):
         """LQCommand for the measured ``state`` at time ``t`` [s] against ReferenceSample
         ``ref``."""
-        if self.frame_angle is not None and ref.frame_angle != self.frame_angle:
+        xp = self.xp
+        if self.frame_angle is not None and xp.any(ref.frame_angle != self.frame_angle):
             self._on_frame_switch(ref.frame_angle - self.frame_angle)
         self.frame_angle = ref.frame_angle
-        x = incremental_state(state, ref)
-        feedback = -(self.gain @ x)
+        matvec = xp.matvec
+        x = incremental_state(state, ref, xp)
+        feedback = -matvec(self.gain, x)
         xhat = self.filter_state
         if self.bj_filter is not None:
             y = x[[0, 2]]
-            rejection = self._h_left @ (self._c @ xhat - y)
-            self.filter_state = self._phi @ xhat + self._gamma @ y
+            rejection = matvec(self._h_left, matvec(self._c, xhat) - y)
+            self.filter_state = matvec(self._phi, xhat) + matvec(self._gamma, y)
         else:
-            rejection = np.zeros(2)
-        u = feedback + rejection
-        fb_thrust, fb_moment = feedback.tolist()
-        rej_thrust, rej_moment = rejection.tolist()
-        return LQCommand(ref.thrust + float(u[0]), ref.moment + float(u[1]),
+            rejection = np.zeros_like(feedback)
+        u_thrust, u_moment = xp.unpack(feedback + rejection)
+        fb_thrust, fb_moment = xp.unpack(feedback)
+        rej_thrust, rej_moment = xp.unpack(rejection)
+        return LQCommand(ref.thrust + u_thrust, ref.moment + u_moment,
                          (("trim", ref.thrust, ref.moment),
                           ("feedback", fb_thrust, fb_moment),
                           ("rejection", rej_thrust, rej_moment)),
                          "track", LQDetails(x, xhat, ref.interval, feedback, rejection))
 
     def _on_frame_switch(self, delta):
+        """Theta-bar_k switched by ``delta`` [rad] (zero for the flights of a stack whose
+        frame did not switch: their rotation is the identity)."""
         if self.frame_switch != "rotate":
             return
-        c, s = math.cos(delta), math.sin(delta)
+        c, s = self.xp.cos(delta), self.xp.sin(delta)
         # New frame = old frame rotated by delta: p_new = R(delta) applied in frame space.
         xs = self.filter_state.copy()
         for i, j in ((0, 2), (1, 3)):

@@ -7,6 +7,7 @@ that is the point of the baseline. The command has one part, ``trim``; its phase
 ``open_loop``. swqa_controller's trim_controller node answers the same numbers.
 """
 
+from ..batch import SCALAR
 from .base import Command, Controller
 
 __all__ = ["TrimLaw"]
@@ -14,6 +15,8 @@ __all__ = ["TrimLaw"]
 
 class TrimLaw(Controller):
     """Answers every state with the reference trim (F-bar [N], Tq-bar [N m]); no state."""
+
+    xp = SCALAR
 
     def __init__(self, control_period):
         self.control_period = float(control_period)

@@ -8,7 +8,6 @@
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import solve_continuous_are
 
 from ..errors import DesignError
 
@@ -50,6 +49,7 @@ def lq_design(abar, b, q0, r):
     for name, mat in (("Q0", q0), ("R", r)):
         if not np.allclose(mat, mat.T) or np.linalg.eigvalsh(mat).min() <= 0.0:
             raise DesignError(f"{name} must be symmetric positive definite")
+    from scipy.linalg import solve_continuous_are   # here: processes that never design skip 0.2 s
     p0 = solve_continuous_are(abar, b, q0, r)
     gain = np.linalg.solve(r, b.T @ p0)
     residual = abar.T @ p0 + p0 @ abar - p0 @ b @ gain + q0

@@ -93,17 +93,20 @@ class ReferencePath:
         self.config = config
         self.partition = partition_times(config)
         self._frame_angles = [self._theta_bar(tk) for tk in self.partition]
-        # Cumulative positions on a grid, refined below by one quadrature of a cell.
         self._cell = config.t_N / 1000.0
-        n_cells = 1000
-        grid_x = [0.0]
-        grid_z = [0.0]
-        for j in range(n_cells):
-            dx, dz = self._integral(j * self._cell, (j + 1) * self._cell)
-            grid_x.append(grid_x[-1] + dx)
-            grid_z.append(grid_z[-1] + dz)
-        self._grid_x = grid_x
-        self._grid_z = grid_z
+        self._grid = None
+
+    def _positions(self):
+        """Cumulative positions on a grid of 1000 cells, refined by one quadrature of a
+        cell in ``position``; computed on first use (the plant needs only t = 0)."""
+        if self._grid is None:
+            grid_x, grid_z = [0.0], [0.0]
+            for j in range(1000):
+                dx, dz = self._integral(j * self._cell, (j + 1) * self._cell)
+                grid_x.append(grid_x[-1] + dx)
+                grid_z.append(grid_z[-1] + dz)
+            self._grid = (grid_x, grid_z)
+        return self._grid
 
     # -- path shape (V.1) -----------------------------------------------------------
     def shape(self, t, hold=True):
@@ -142,15 +145,16 @@ class ReferencePath:
     def position(self, t):
         """(X-bar, Z-bar) [m] from (II.4), starting at the origin at t = 0."""
         c = self.config
-        if t >= c.t_N:
-            return self._grid_x[-1] + c.VN * (t - c.t_N), self._grid_z[-1]
         if t <= 0.0:
             return (0.0, 0.0) if t == 0.0 else self._integral(0.0, t)
-        j = min(int(t / self._cell), len(self._grid_x) - 2)
+        grid_x, grid_z = self._positions()
+        if t >= c.t_N:
+            return grid_x[-1] + c.VN * (t - c.t_N), grid_z[-1]
+        j = min(int(t / self._cell), len(grid_x) - 2)
         if t == j * self._cell:      # on the grid (every 200 Hz tick of a 5 s path)
-            return self._grid_x[j], self._grid_z[j]
+            return grid_x[j], grid_z[j]
         dx, dz = self._integral(j * self._cell, t)
-        return self._grid_x[j] + dx, self._grid_z[j] + dz
+        return grid_x[j] + dx, grid_z[j] + dz
 
     # -- trim -----------------------------------------------------------------------
     def _alpha_bar(self, t):

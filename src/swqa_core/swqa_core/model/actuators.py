@@ -11,12 +11,14 @@ The actual thrust F_a and moment Tq_a are what the rigid body feels; their lag s
 integrated in the same RK4 as the body (``rk4_hold``). tau = 0 means F_a = F_h at once;
 infinite bounds and rates mean no limit. The actuators start in steady state at the first
 held command (no rate limit and no lag transient in the first period): the aircraft is
-already flying at t = 0.
+already flying at t = 0. Stacked (swqa_core.batch), an ActuatorDynamics is the actuators
+of F flights.
 """
 
 import math
 from dataclasses import dataclass
 
+from ..batch import SCALAR
 from ..schema import ConstraintError, param
 
 __all__ = ["ActuatorConfig", "ActuatorDynamics", "rate_limit"]
@@ -58,17 +60,17 @@ class ActuatorConfig:
                 and math.isinf(self.moment_max) and math.isinf(self.thrust_rate_max)
                 and math.isinf(self.moment_rate_max) and not self.lagged)
 
-    def apply(self, thrust, moment):
+    def apply(self, thrust, moment, xp=SCALAR):
         """(thrust, moment, clipped): the command after the limits (step 1), and whether
         they clipped it."""
-        t = min(max(thrust, self.thrust_min), self.thrust_max)
-        m = min(max(moment, -self.moment_max), self.moment_max)
-        return t, m, (t != thrust or m != moment)
+        t = xp.minimum(xp.maximum(thrust, self.thrust_min), self.thrust_max)
+        m = xp.minimum(xp.maximum(moment, -self.moment_max), self.moment_max)
+        return t, m, (t != thrust) | (m != moment)
 
 
-def rate_limit(value, previous, max_step):
+def rate_limit(value, previous, max_step, xp=SCALAR):
     """``value`` moved at most ``max_step`` (>= 0) from ``previous``."""
-    return min(max(value, previous - max_step), previous + max_step)
+    return xp.minimum(xp.maximum(value, previous - max_step), previous + max_step)
 
 
 class ActuatorDynamics:
@@ -80,8 +82,11 @@ class ActuatorDynamics:
     ``settle(actual)`` stores the actual values at the end of the period.
     """
 
+    xp = SCALAR
+
     def __init__(self, config, period):
         self.config = config
+        self.lagged = config.lagged
         self.period = float(period)
         self._max_step = (config.thrust_rate_max * self.period,
                           config.moment_rate_max * self.period)
@@ -89,6 +94,7 @@ class ActuatorDynamics:
         # RK4 coefficients of the lags: 1/tau, 0 for an instantaneous channel.
         self.lag_rates = (1.0 / config.tau_thrust if config.tau_thrust > 0.0 else 0.0,
                           1.0 / config.tau_moment if config.tau_moment > 0.0 else 0.0)
+        self._lag_on = (config.tau_thrust > 0.0, config.tau_moment > 0.0)   # per channel
         self.held = None        # (F_h, Tq_h) of the last period
         self.actual = None      # (F_a, Tq_a) at the end of the last period
 
@@ -96,13 +102,14 @@ class ActuatorDynamics:
         """The command (thrust [N], moment [N m]) asked for this period through steps 1-2:
         (F_h, Tq_h, thrust clipped, moment clipped, thrust rate-limited, moment
         rate-limited)."""
-        f_c, m_c, _ = self.config.apply(thrust, moment)
+        xp = self.xp
+        f_c, m_c, _ = self.config.apply(thrust, moment, xp)
         f_h, m_h = f_c, m_c
         if self.held is None:
             self.actual = (f_c, m_c)          # steady state at the first command
         elif self._rated:
-            f_h = rate_limit(f_c, self.held[0], self._max_step[0])
-            m_h = rate_limit(m_c, self.held[1], self._max_step[1])
+            f_h = rate_limit(f_c, self.held[0], self._max_step[0], xp)
+            m_h = rate_limit(m_c, self.held[1], self._max_step[1], xp)
         self.held = (f_h, m_h)
         return f_h, m_h, f_c != thrust, m_c != moment, f_h != f_c, m_h != m_c
 
@@ -110,11 +117,11 @@ class ActuatorDynamics:
         """(F_a, Tq_a) [N, N m], the lag state to integrate over this period with the rates
         ``lag_rates``, or None when no lag is on. An instantaneous channel (rate 0) starts
         at its held value."""
-        if not self.config.lagged:
+        if not self.lagged:
             return None
-        kf, km = self.lag_rates
-        return (self.actual[0] if kf > 0.0 else self.held[0],
-                self.actual[1] if km > 0.0 else self.held[1])
+        thrust_lag, moment_lag = self._lag_on
+        return (self.actual[0] if thrust_lag else self.held[0],
+                self.actual[1] if moment_lag else self.held[1])
 
     def settle(self, actual):
         """Store the actual (F_a, Tq_a) at the end of the period (the held command when no

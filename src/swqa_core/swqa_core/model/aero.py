@@ -20,13 +20,14 @@ Models (``aero.model``), alpha [rad] wrapped to (-pi, pi], coefficients per radi
 
 The forces are L = q S C_L, D = q S C_D, M = q S c-bar C_M, q = rho V^2 / 2, as in
 (II.1)-(II.2) (``LongitudinalModel``). The coefficient functions are plain functions of
-floats, parameters passed in: the plant's derivative calls them in its hot path.
+floats, parameters passed in: the plant's derivative calls them in its hot path. Their
+``xp`` (swqa_core.batch) lets alpha and the parameters be (F,) arrays of flights.
 """
 
 import math
 from dataclasses import dataclass
-from math import cos, exp, sin
 
+from ..batch import SCALAR
 from ..schema import param
 
 __all__ = ["AeroConfig", "AERO_MODELS", "stall_blend", "paper_coefficients",
@@ -49,8 +50,8 @@ class AeroConfig:
                         "chord, fraction of c-bar")
 
     def coefficient_function(self, coef):
-        """(function, parameters) of the selected model: ``function(alpha, parameters) ->
-        (C_L, C_D, C_M)``, alpha in radians; ``coef`` = (C_L0, C_L1, C_D0, C_D1, C_D2,
+        """(function, parameters) of the selected model: ``function(alpha, parameters,
+        xp=SCALAR) -> (C_L, C_D, C_M)``, alpha in radians; ``coef`` = (C_L0, C_L1, C_D0, C_D1, C_D2,
         C_M0, C_M1) per radian."""
         coef = tuple(float(c) for c in coef)
         if self.model == "stall":
@@ -58,7 +59,7 @@ class AeroConfig:
         return paper_coefficients, coef
 
 
-def stall_blend(alpha, alpha0, m):
+def stall_blend(alpha, alpha0, m, xp=SCALAR):
     """The blending sigmoid of Beard and McLain (2012), eq. 4.10.
 
         s(a) = (1 + e^(-M(a - a0)) + e^(M(a + a0))) / ((1 + e^(-M(a - a0))) (1 + e^(M(a + a0))))
@@ -78,31 +79,33 @@ def stall_blend(alpha, alpha0, m):
     alpha : float, rad, in [-pi, pi].
     alpha0 : float, rad, in (0, pi/2).
     m : float, 1/rad, in (0, 200].
+    xp : swqa_core.batch namespace (ARRAY: alpha and the parameters may be arrays).
 
     Returns
     -------
     float in [0, 1].
     """
+    exp = xp.exp
     return 1.0 - 1.0 / ((1.0 + exp(m * (alpha - alpha0))) * (1.0 + exp(-m * (alpha + alpha0))))
 
 
-def paper_coefficients(alpha, coef):
+def paper_coefficients(alpha, coef, xp=SCALAR):
     """(C_L, C_D, C_M) of (II.1)-(II.2) at ``alpha`` [rad]; ``coef`` = (C_L0, C_L1, C_D0,
-    C_D1, C_D2, C_M0, C_M1), slopes per radian."""
+    C_D1, C_D2, C_M0, C_M1), slopes per radian. Arithmetic only: any ``xp``."""
     cl0, cl1, cd0, cd1, cd2, cm0, cm1 = coef
     return cl0 + cl1 * alpha, cd0 + cd1 * alpha + cd2 * alpha * alpha, cm0 + cm1 * alpha
 
 
-def stall_coefficients(alpha, params):
+def stall_coefficients(alpha, params, xp=SCALAR):
     """(C_L, C_D, C_M) of the paper's coefficients blended into a flat plate (module
     docstring) at ``alpha`` [rad]; ``params`` = (coef, alpha0 [rad], M [1/rad], x_cp [-]),
     ``coef`` as for ``paper_coefficients``."""
     coef, alpha0, m, x_cp = params
-    s = stall_blend(alpha, alpha0, m)
+    s = stall_blend(alpha, alpha0, m, xp)
     c_l, c_d, c_m = paper_coefficients(alpha, coef)
-    sin_a = sin(alpha)
+    sin_a = xp.sin(alpha)
     normal = 2.0 * sin_a                      # flat plate: normal force coefficient
     attached = 1.0 - s
-    return (attached * c_l + s * normal * cos(alpha),
+    return (attached * c_l + s * normal * xp.cos(alpha),
             attached * c_d + s * normal * sin_a,
             attached * c_m - s * x_cp * normal)

@@ -13,6 +13,7 @@ does not use keep their defaults and are ignored.
 import math
 from dataclasses import dataclass
 
+from ..batch import SCALAR
 from ..schema import param
 
 __all__ = ["DisturbanceConfig", "Disturbance", "DISTURBANCE_TYPES"]
@@ -33,7 +34,10 @@ class DisturbanceConfig:
 
 
 class Disturbance:
-    """Callable d(t) -> (dx, dz) [m/s^2] of a DisturbanceConfig."""
+    """Callable d(t) -> (dx, dz) [m/s^2] of a DisturbanceConfig (of F flights when
+    stacked: swqa_core.batch)."""
+
+    xp = SCALAR
 
     def __init__(self, config=DisturbanceConfig()):
         self.config = config
@@ -47,12 +51,13 @@ class Disturbance:
     def __call__(self, t):
         c = self.config
         ax, az = self.amplitude
+        sin = self.xp.sin
         if self.kind == "paper":
-            w = math.sin(1.1 * math.pi * math.sin(math.pi * t / c.t_N) + 1.0)
+            w = sin(1.1 * math.pi * sin(math.pi * t / c.t_N) + 1.0)
         elif self.kind == "step":
-            w = 1.0 if t >= c.start else 0.0
+            w = (t >= c.start) * 1.0
         elif self.kind == "sine":
-            w = math.sin(2.0 * math.pi * c.frequency * t + c.phase)
+            w = sin(2.0 * math.pi * c.frequency * t + c.phase)
         else:
             return 0.0, 0.0
         return ax * w, az * w

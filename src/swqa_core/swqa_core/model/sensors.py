@@ -13,6 +13,7 @@ With the defaults (no noise, no bias, no delay) the measured state IS the true o
 
 from dataclasses import dataclass
 
+from ..batch import SCALAR
 from ..schema import param
 from .noise import BlockNormals, random_stream
 
@@ -47,7 +48,11 @@ class Sensors:
     config : SensorConfig.
     initial_state : 6-tuple, the plant state at tick 0 (what a delay shows first).
     seed : int, the scenario's ``simulation.seed``.
+
+    Stacked (swqa_core.batch), the sensors of F flights, each with its own noise stream.
     """
+
+    xp = SCALAR
 
     def __init__(self, config, initial_state, seed):
         self.config = config

@@ -27,15 +27,17 @@ The constant and the gust are evaluated at the RK4 stage times (like the disturb
 The turbulence is a sampled process: discretised exactly at the plant step h (state space
 and Van Loan's method, x_{k+1} = Phi x_k + w_k, w_k ~ N(0, Q_d)), started from its
 stationary distribution, and its sample y_k = C x_k is held over the RK4 step
-[t_k, t_k + h) (zero-order hold).
+[t_k, t_k + h) (zero-order hold). Stacked (swqa_core.batch), a Wind is the wind of F
+flights: (F,) arrays where they differ, each flight with its own random stream.
 """
 
+import functools
 import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import cholesky, expm, solve_discrete_lyapunov
 
+from ..batch import SCALAR
 from ..schema import param, section
 from .noise import BlockNormals, random_stream
 
@@ -84,12 +86,11 @@ class WindConfig:
         return any(self.constant) or any(self.gust.amplitude) or self.dryden.enabled
 
 
-def gust_shape(t, start, length):
+def gust_shape(t, start, length, xp=SCALAR):
     """(1 - cos(2 pi (t - t_s)/T)) / 2 for t_s <= t <= t_s + T, else 0: the 1 - cosine gust
-    per unit amplitude at ``t`` [s]."""
-    if start <= t <= start + length:
-        return 0.5 * (1.0 - math.cos(2.0 * math.pi * (t - start) / length))
-    return 0.0
+    per unit amplitude at ``t`` [s] (``start``, ``length`` [s] may be arrays of flights)."""
+    inside = (start <= t) & (t <= start + length)
+    return 0.5 * (1.0 - xp.cos(2.0 * math.pi * (t - start) / length)) * inside
 
 
 def dryden_state_space(sigma_u, sigma_w, L_u, L_w, airspeed):
@@ -120,10 +121,26 @@ def discretize_white_noise(a, b, intensity, dt):
     m[:n, :n] = -a
     m[:n, n:] = intensity * b @ b.T
     m[n:, n:] = a.T
+    from scipy.linalg import expm     # here, not at import: 0.2 s a process can skip
     e = expm(m * dt)
     phi = e[n:, n:].T
     qd = phi @ e[:n, n:]
     return phi, 0.5 * (qd + qd.T)
+
+
+@functools.lru_cache(maxsize=64)
+def _discretized(L_u, L_w, airspeed, dt):
+    """(Phi, Q_d, P, chol(P), chol(Q_d)) of the forms' states at step ``dt`` [s], with
+    P = Phi P Phi^T + Q_d the stationary covariance. A and B do not depend on the sigmas
+    (only C does), so flights that differ in them share these. Read-only arrays."""
+    from scipy.linalg import cholesky, solve_discrete_lyapunov   # see discretize_white_noise
+    a, b, _ = dryden_state_space(1.0, 1.0, L_u, L_w, airspeed)
+    phi, qd = discretize_white_noise(a, b, WHITE_NOISE_INTENSITY, dt)
+    covariance = solve_discrete_lyapunov(phi, qd)
+    out = (phi, qd, covariance, cholesky(covariance, lower=True), cholesky(qd, lower=True))
+    for array in out:
+        array.flags.writeable = False
+    return out
 
 
 class DrydenTurbulence:
@@ -135,20 +152,22 @@ class DrydenTurbulence:
     from t = 0. Noise: three N(0, 1) per step from ``rng`` (the first row sets the start).
     """
 
+    xp = SCALAR
+
     def __init__(self, config, dt, rng):
         self.config = config
         self.dt = float(dt)
         self.a, self.b, self.c = dryden_state_space(config.sigma_u, config.sigma_w,
                                                     config.L_u, config.L_w, config.airspeed)
-        self.phi, self.qd = discretize_white_noise(self.a, self.b, WHITE_NOISE_INTENSITY, dt)
-        self.covariance = solve_discrete_lyapunov(self.phi, self.qd)
+        self.phi, self.qd, self.covariance, chol_p, chol_qd = _discretized(
+            config.L_u, config.L_w, config.airspeed, self.dt)
         self._normals = BlockNormals(rng)
-        start = cholesky(self.covariance, lower=True) @ np.array(self._normals.take(3))
+        start = chol_p @ np.array(self._normals.take(3))
         self._x = [float(v) for v in start]
         self._y = tuple(float(v) for v in self.c @ start)      # y_k = C x_k
         # Block-diagonal Phi, C and lower-triangular chol(Q_d) as float constants.
         (p11, _, _), (_, p22, p23), (_, p32, p33) = self.phi.tolist()
-        (l11, _, _), (_, l22, _), (_, l32, l33) = cholesky(self.qd, lower=True).tolist()
+        (l11, _, _), (_, l22, _), (_, l32, l33) = chol_qd.tolist()
         c1, c2, c3 = self.c[0, 0], self.c[1, 1], self.c[1, 2]
         self._constants = tuple(float(v) for v in (p11, p22, p23, p32, p33, l11, l22, l32,
                                                    l33, c1, c2, c3))
@@ -197,6 +216,8 @@ class Wind:
     end) and advances the turbulence by ``count`` samples.
     """
 
+    xp = SCALAR
+
     def __init__(self, config, step, seed):
         self.config = config
         self.step = float(step)
@@ -212,7 +233,7 @@ class Wind:
         wx, wz = self._constant
         if self._gust is not None:
             ax, az, start, length = self._gust
-            shape = gust_shape(t, start, length)
+            shape = gust_shape(t, start, length, self.xp)
             wx, wz = wx + ax * shape, wz + az * shape
         return wx, wz
 
@@ -230,10 +251,12 @@ class Wind:
         and end of each of the next ``count`` RK4 steps of ``step`` from ``t0``."""
         held = (self.turbulence.samples(count) if self.turbulence is not None
                 else [(0.0, 0.0)] * count)
-        if self._gust is None:              # constant over the steps
+        h = self.step
+        if self._gust is None or not self.xp.any(     # constant over these steps: no stage
+                (self._gust[2] <= t0 + (count + 1) * h)   # in [t_s, t_s + T] (one step spare)
+                & (t0 - h <= self._gust[2] + self._gust[3])):
             wx, wz = self._constant
             return [(wx + u, wz + w) * 3 for u, w in held]
-        h = self.step
         half = 0.5 * h
         deterministic = self.deterministic
         end = deterministic(t0)

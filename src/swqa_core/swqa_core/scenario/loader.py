@@ -15,6 +15,7 @@ and line, a ``--set`` argument, a ROS parameter, or the default), and every erro
 the key and that origin.
 """
 
+import functools
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -99,12 +100,28 @@ class Scenario:
 
     # -- views ------------------------------------------------------------------------
     def flat(self):
-        """{flat key: value} of every key, in declaration order."""
-        return flatten(self)
+        """{flat key: value} of every key, in declaration order (a new dict)."""
+        return dict(self._flat)
+
+    @functools.cached_property
+    def _flat(self):
+        return flatten(self)        # a resolved scenario never changes: flattened once
 
     def with_values(self, values, source="override"):
-        """A new resolved Scenario with some flat keys changed, the others as they are."""
-        return load_scenario(nested(self.flat()), overrides=values, override_source=source)
+        """A new resolved Scenario with some flat keys ``values`` changed (coerced and
+        checked as every key is, their origin ``source``), the others as they are: a key
+        that follows another (design.aircraft.*) keeps its resolved value."""
+        known = scenario_keys()
+        flat, sources = self.flat(), dict(self.sources)
+        for name, value in values.items():
+            if name not in known:
+                raise ParameterError(f"unknown scenario key {name} ({source})"
+                                     f"{suggest(name, known)}; swqa-scenario keys lists them")
+            flat[name] = coerce(known[name], value, source)
+            sources[name] = source
+        scenario = build(Scenario, flat, sources)
+        object.__setattr__(scenario, "sources", sources)
+        return scenario
 
 
 _KEYS = None
@@ -118,12 +135,13 @@ def scenario_keys():
     return _KEYS
 
 
+@functools.lru_cache(maxsize=None)
 def _section_prefixes():
     out = set()
     for name in scenario_keys():
         parts = name.split(".")
         out.update(".".join(parts[:i]) for i in range(1, len(parts)))
-    return out
+    return frozenset(out)
 
 
 # -- reading YAML with line numbers ---------------------------------------------------

@@ -10,11 +10,14 @@ random streams of ``simulation.seed``. Per control tick n at t_n, in this order:
     report = plant.advance(t_n, thrust, moment)  # hold the answer over [t_n, t_n+1]
 
 Whoever calls them in that order (the offline simulator, the plant node) flies the same
-flight, noise and turbulence included.
+flight, noise and turbulence included. ``swqa_core.batch.stack`` of the PlantSimulators
+of F flights (of one structure: the same models on) flies them at once, each number an
+(F,) array where the flights differ.
 """
 
 from typing import NamedTuple
 
+from ..batch import SCALAR
 from ..model.actuators import ActuatorDynamics
 from ..model.disturbance import Disturbance
 from ..model.dynamics import rk4_hold
@@ -57,6 +60,8 @@ class PlantSimulator:
     (F_a, Tq_a) is ``actuator_state``. ``model`` replaces the scenario's plant model
     (``scenario.model()``) when given.
     """
+
+    xp = SCALAR
 
     def __init__(self, scenario, state, model=None):
         sim = scenario.simulation
@@ -109,5 +114,5 @@ class PlantSimulator:
             self.state = out[:6]
             actuators.settle(out[6:])
         f_a, m_a = actuators.actual
-        return PeriodReport(f_h, m_h, f_clip or m_clip or f_rate or m_rate, thrust, moment,
+        return PeriodReport(f_h, m_h, f_clip | m_clip | f_rate | m_rate, thrust, moment,
                             f_a, m_a, f_clip, m_clip, f_rate, m_rate)

@@ -16,7 +16,7 @@ from ..analysis.metrics import REF_FIELDS, FlightRecord
 from ..control.factory import make_controller
 from .plant import PlantSimulator, initial_state
 
-__all__ = ["simulate", "SimulationResult"]
+__all__ = ["simulate", "fly", "reference_samples", "SimulationResult"]
 
 
 @dataclass
@@ -42,38 +42,93 @@ def simulate(scenario, design=None, path=None, law=None, model=None):
         if scenario.controller.law == "lq":
             design = design or scenario.controller_design(path)
         law = make_controller(scenario, 1.0 / sim.control_rate, design=design)
-    n = sim.control_steps
-    refs = [path.sample(sim.tick_time(i)) for i in range(n + 1)]
+    refs = reference_samples(path, sim)
     plant = PlantSimulator(scenario, initial_state(refs[0]), model)
+    return fly(plant, law, refs, sim, modelled=not scenario.actuators.ideal)
+
+
+def reference_samples(path, simulation):
+    """The ReferenceSample of each tick t_0..t_n of ``simulation`` on ``path``."""
+    return [path.sample(simulation.tick_time(i)) for i in range(simulation.control_steps + 1)]
+
+
+def fly(plant, law, refs, simulation, modelled, flights=None):
+    """The closed loop: at each tick the law answers the measured state, the plant holds
+    the answer over the period (the order of the plant node's calls). Returns the
+    SimulationResult.
+
+    Parameters
+    ----------
+    plant : PlantSimulator at tick 0; law : a reset control law (control.base).
+    refs : ReferenceSample per tick (``reference_samples``).
+    simulation : SimulationConfig (the tick clock).
+    modelled : bool, record the commanded and the actual thrust (actuators not ideal).
+    flights : None for one flight; F for a stacked plant and law (swqa_core.batch): each
+        series of the record then has the flight first, (F, n+1, ...), ``clipped`` is
+        (F, n), and the per-tick objects are not kept (``outputs``, ``measured`` and
+        ``periods`` are None: F flights of them would not fit in memory).
+    """
+    n = simulation.control_steps
+    xp = plant.xp
+    keep = flights is None
     states, measured, outputs, thrusts, moments, periods = [], [], [], [], [], []
-    winds, alphas = [], []
+    winds, alphas, commanded, actual, limited = [], [], [], [], []
     for i in range(n + 1):
-        t = sim.tick_time(i)
+        t = simulation.tick_time(i)
         states.append(plant.state)
         winds.append(plant.wind_at(t))
         alphas.append(plant.air_data(t).alpha)
         seen = plant.measure(i)
-        measured.append(seen)
         out = law.step(t, seen, refs[i])
-        outputs.append(out)
+        commanded.append(out.thrust)
+        if keep:
+            measured.append(seen)
+            outputs.append(out)
         if i == n:
-            thrust, moment = plant.actuators.apply(out.thrust, out.moment)[:2]
+            thrust, moment = plant.actuators.apply(out.thrust, out.moment, xp)[:2]
         else:
             report = plant.advance(t, out.thrust, out.moment)
-            periods.append(report)
+            if keep:
+                periods.append(report)
+            if i == 0:
+                actual.append(report.thrust)
+            actual.append(report.actual_thrust)
+            limited.append(report.limited)
             thrust, moment = report.thrust, report.moment
         thrusts.append(thrust)
         moments.append(moment)
-    modelled = not scenario.actuators.ideal        # limits, rates or lags: record F too
     record = FlightRecord(
-        t=np.array([sim.tick_time(i) for i in range(n + 1)]),
-        state=np.array(states),
-        ref={f: np.array([getattr(r, f) for r in refs]) for f in REF_FIELDS},
-        thrust=np.array(thrusts), moment=np.array(moments),
-        wind=np.array(winds) if plant.wind is not None else None,
-        commanded_thrust=np.array([o.thrust for o in outputs]) if modelled else None,
-        actual_thrust=(np.array([periods[0].thrust] + [p.actual_thrust for p in periods])
-                       if modelled else None),
-        alpha=np.array(alphas))
-    return SimulationResult(record, outputs, np.array([p.limited for p in periods]),
-                            np.array(measured), periods)
+        t=np.array([simulation.tick_time(i) for i in range(n + 1)]),
+        state=_series(states, flights),
+        ref={f: _reference_series([getattr(r, f) for r in refs]) for f in REF_FIELDS},
+        thrust=_series(thrusts, flights), moment=_series(moments, flights),
+        wind=_series(winds, flights) if plant.wind is not None else None,
+        commanded_thrust=_series(commanded, flights) if modelled else None,
+        actual_thrust=_series(actual, flights) if modelled else None,
+        alpha=_series(alphas, flights))
+    return SimulationResult(record, outputs if keep else None, _series(limited, flights),
+                            _series(measured, None) if keep else None,
+                            periods if keep else None)
+
+
+def _series(samples, flights):
+    """The samples of each tick as one array: (n, ...) for one flight; for F stacked
+    flights, whose samples hold floats (equal for all) or (F,) arrays, (F, n, ...)."""
+    if flights is None:
+        return np.array(samples)
+    shape = (flights,)
+
+    def columns(sample):
+        if isinstance(sample, tuple):
+            return np.array([np.broadcast_to(v, shape) for v in sample])
+        return np.broadcast_to(sample, shape)
+
+    out = np.array([columns(sample) for sample in samples])
+    return np.ascontiguousarray(np.moveaxis(out, -1, 0))
+
+
+def _reference_series(values):
+    """One reference field over the ticks: (n,) when the flights share the reference,
+    (F, n) when they do not (stacked ReferenceSamples of several designs)."""
+    out = np.array(values)
+    return out.T.copy() if out.ndim == 2 else out

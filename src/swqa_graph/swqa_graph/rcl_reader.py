@@ -1,18 +1,23 @@
-"""A raw subscription that says who sent each message: the publisher's GID.
+"""Raw subscriptions taken through rcl, outside any executor: each message comes with
+who sent it (the publisher's GID) and its timestamps, and a loop of the node's own waits
+for all of them on one semaphore.
 
 Why: the plant must apply commands of exactly one controller, and ignore (and count) a
 second publisher of the command topic. rclpy 7.1 (Jazzy) hands a callback the message
 and its timestamps but not the publisher's GID, which rmw has in ``rmw_message_info_t``.
-This reader takes the messages itself through rcl (``rcl_take_serialized_message``, by
-ctypes), so each comes with ``publisher_gid``; the GIDs of the graph's publishers
-(``Node.get_publishers_info_by_topic``) are the same 16 bytes.
+A ``RawReader`` takes its messages itself through rcl (``rcl_take_serialized_message``,
+by ctypes), so each comes with ``publisher_gid``; the GIDs of the graph's publishers
+(``Node.get_publishers_info_by_topic``) are the same 16 bytes. The recorder reads every
+topic this way too: without an executor's wait set to rebuild at every wake-up, it takes
+a message for a fraction of the cost (bench/record.py).
 
 Waking up: rcl calls ``rcl_subscription_set_on_new_message_callback``'s callback from a
-middleware thread. The callback is libc's ``sem_post`` on a semaphore of ours (its first
-argument is the user data, the semaphore; the count argument is ignored), so no Python
-runs on that thread and no lock is shared with it. ``wait(deadline)`` blocks in
-``sem_clockwait`` on CLOCK_MONOTONIC with the GIL released. A lock-step round trip through
-this reader is as fast as through the events executor (bench/sil.py).
+middleware thread. The callback is libc's ``sem_post`` on a ``Wakeup`` semaphore (its
+first argument is the user data, the semaphore; the count argument is ignored), so no
+Python runs on that thread and no lock is shared with it. ``Wakeup.wait(deadline)``
+blocks in ``sem_clockwait`` on CLOCK_MONOTONIC with the GIL released; several readers
+may share one Wakeup. A lock-step round trip through a RawReader is as fast as through
+the events executor (bench/sil.py).
 
 The subscription itself is a plain rcl subscription of the node (``_rclpy.Subscription``,
 not added to the node's executor), so it is in the graph like any other: publishers match
@@ -27,7 +32,7 @@ import time
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.type_support import check_is_valid_msg_type
 
-__all__ = ["AttributedReader", "endpoint_gid"]
+__all__ = ["RawReader", "Wakeup", "endpoint_gid"]
 
 _GID_SIZE = 16
 
@@ -94,18 +99,44 @@ def endpoint_gid(info):
     return bytes(info.endpoint_gid[:_GID_SIZE])
 
 
-class AttributedReader:
-    """Serialized messages of ``topic`` with their publisher's GID.
+class Wakeup:
+    """A semaphore the middleware posts when a message arrives for any reader using it."""
 
-    ``wait(deadline)`` blocks until a message may be there or the monotonic ``deadline``
-    [s] passes; ``take()`` returns ``(cdr bytes, gid bytes, received_ns)`` or None.
+    def __init__(self):
+        libs = _libs()
+        self._sem = ctypes.create_string_buffer(64)          # sem_t is 32 bytes here
+        if libs["libc"].sem_init(self._sem, 0, 0) != 0:
+            raise OSError(ctypes.get_errno(), "sem_init failed")
+        self._timespec = _Timespec()
+        self.pointer = ctypes.cast(self._sem, ctypes.c_void_p)
+
+    def wait(self, deadline):
+        """Block until a message may have arrived or ``deadline`` (time.monotonic) passed;
+        True if woken by a message."""
+        ns = max(int(deadline * 1e9), 0)
+        self._timespec.tv_sec, self._timespec.tv_nsec = divmod(ns, 1_000_000_000)
+        return _LIBS["libc"].sem_clockwait(self._sem, time.CLOCK_MONOTONIC,
+                                           ctypes.byref(self._timespec)) == 0
+
+    def close(self):
+        _LIBS["libc"].sem_destroy(self._sem)
+
+
+class RawReader:
+    """Serialized messages of ``topic`` with their publisher's GID and timestamps.
+
+    ``take()`` returns ``(cdr bytes, gid bytes, received_ns, source_ns)`` or None; the
+    middleware posts ``wakeup`` (a Wakeup, shared or the reader's own) when a message
+    arrives, and ``wait(deadline)`` waits on it.
     """
 
-    def __init__(self, node, msg_type, topic, qos):
+    def __init__(self, node, msg_type, topic, qos, wakeup=None):
         libs = _libs()
         check_is_valid_msg_type(msg_type)
         self.topic = topic
         self._node = node
+        self._own_wakeup = wakeup is None
+        self.wakeup = Wakeup() if wakeup is None else wakeup
         with node.handle:
             self._sub = _rclpy.Subscription(node.handle, msg_type, topic, qos.get_c_qos_profile())
         self._buffer = _Uint8Array()
@@ -114,31 +145,26 @@ class AttributedReader:
                                                     ctypes.byref(allocator)) != 0:
             raise MemoryError("cannot allocate the serialized-message buffer")
         self._info = _MessageInfo()
-        self._sem = ctypes.create_string_buffer(64)          # sem_t is 32 bytes here
-        if libs["libc"].sem_init(self._sem, 0, 0) != 0:
-            raise OSError(ctypes.get_errno(), "sem_init failed")
-        self._timespec = _Timespec()
         with self._sub:
             libs["rcl"].rcl_subscription_set_on_new_message_callback(
-                self._sub.pointer, libs["post"], ctypes.cast(self._sem, ctypes.c_void_p))
+                self._sub.pointer, libs["post"], self.wakeup.pointer)
         self._closed = False
 
     def wait(self, deadline):
         """Block until a message may have arrived or ``deadline`` (time.monotonic) passed."""
-        ns = max(int(deadline * 1e9), 0)
-        self._timespec.tv_sec, self._timespec.tv_nsec = divmod(ns, 1_000_000_000)
-        return _LIBS["libc"].sem_clockwait(self._sem, time.CLOCK_MONOTONIC,
-                                           ctypes.byref(self._timespec)) == 0
+        return self.wakeup.wait(deadline)
 
     def take(self):
-        """The next message as (bytes, publisher gid, received_ns), or None."""
+        """The next message as (bytes, publisher gid, received_ns, source_ns), or None."""
         with self._sub:
             ret = _LIBS["rcl"].rcl_take_serialized_message(
                 self._sub.pointer, ctypes.byref(self._buffer), ctypes.byref(self._info), None)
         if ret != 0:                  # RCL_RET_SUBSCRIPTION_TAKE_FAILED: nothing there
             return None
+        info = self._info
         data = ctypes.string_at(self._buffer.buffer, self._buffer.buffer_length)
-        return data, bytes(self._info.publisher_gid.data), self._info.received_timestamp
+        return (data, bytes(info.publisher_gid.data), info.received_timestamp,
+                info.source_timestamp)
 
     def publishers(self):
         """[(gid, "namespace/node")] of the publishers the graph knows on the topic."""
@@ -162,4 +188,5 @@ class AttributedReader:
                 self._sub.pointer, _CALLBACK(), None)
         self._sub.destroy_when_not_in_use()
         libs["rcutils"].rcutils_uint8_array_fini(ctypes.byref(self._buffer))
-        libs["libc"].sem_destroy(self._sem)
+        if self._own_wakeup:
+            self.wakeup.close()

@@ -1,0 +1,86 @@
+"""The example campaigns of config/campaigns/ and the generated blocks of
+docs/campaigns.md.
+
+    python -m swqa_core.campaign.examples [--update-doc docs/campaigns.md]
+                                          [--figures docs/figures] [--keep DIR]
+
+Flies every example whole, in this process (they are sized to take seconds), and prints
+the blocks; ``--update-doc`` rewrites them in the document (a test checks they are
+current), ``--figures`` writes each example's report figures there
+(campaign_<name>_*.png), ``--keep`` keeps the result directories.
+"""
+
+import argparse
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from ..analysis.docblocks import markdown_table, update_blocks
+from .parallel import run_campaign
+from .report import figures, summary, worst_table
+from .spec import load_campaign
+
+__all__ = ["EXAMPLES", "run_examples", "blocks", "main"]
+
+EXAMPLES = ("S2_mass_inertia_lift", "S2_stall_gust_grid", "S2_real_turbulence_noise")
+_SHOWN = (("no_fall_margin", "m or m/s"), ("iae_y", "m"), ("alpha_abs_max_deg", "deg"),
+          ("stall_time", "s"), ("max_thrust", "N"))
+
+
+def run_examples(directory):
+    """Fly each example into ``directory``/<name> (fresh); returns {name: (directory,
+    wall time [s])}."""
+    out = {}
+    for name in EXAMPLES:
+        target = Path(directory) / name
+        started = time.perf_counter()
+        run_campaign(load_campaign(name), target, progress=False)
+        out[name] = (target, time.perf_counter() - started)
+    return out
+
+
+def blocks(runs):
+    """{block name: lines} of docs/campaigns.md from ``run_examples``' result."""
+    rows, out = [], {}
+    for name, (directory, _) in runs.items():
+        s = summary(directory)
+        lo, hi = s["interval"]
+        rows.append([name, s["flights"], f"{s['no_fall']}", f"{s['rate']:.1%}",
+                     f"{lo:.1%} - {hi:.1%}",
+                     ", ".join(f"{k} {v}" for k, v in s["failures"].items()) or "-",
+                     ", ".join(s["influential"]) or "-"])
+        lines = markdown_table(["metric", "unit", "p5", "p50", "p95", "min", "max"],
+                               [[m, unit, *(f"{s['percentiles'][m][i]:.4g}"
+                                            for i in (1, 3, 5, 0, 6))]
+                                for m, unit in _SHOWN])
+        out[f"campaign_{name}"] = lines + ["", "Worst flights:", ""] + worst_table(s, 3)
+    out["campaign_examples"] = markdown_table(
+        ["campaign", "flights", "no fall", "rate", "Wilson 95 %", "failures",
+         "most influential keys"], rows)
+    return out
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="examples", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--update-doc", help="rewrite the generated blocks of this file")
+    parser.add_argument("--figures", help="write the examples' figures here")
+    parser.add_argument("--keep", help="keep the result directories here")
+    args = parser.parse_args(argv)
+    with tempfile.TemporaryDirectory(prefix="swqa_examples_") as scratch:
+        runs = run_examples(args.keep or scratch)
+        out = blocks(runs)
+        for name, lines in out.items():
+            print(f"\n## {name}")
+            print("\n".join(lines))
+        for name, (directory, wall) in runs.items():
+            print(f"{name}: {wall:.1f} s")
+            if args.figures:
+                figures(directory, args.figures, f"campaign_{name}")
+    if args.update_doc:
+        update_blocks(args.update_doc, out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
