@@ -30,8 +30,9 @@ HERE = Path(__file__).resolve().parent
 PERIOD = 5e-3          # [s] 200 Hz
 
 
-def fly(scenario, *extra, dds_profile=None):
-    """Reference, controller, plant (no recorder); the plant's summary."""
+def fly(scenario, *plant_args, dds_profile=None, sets=()):
+    """Reference, controller, plant (no recorder) of ``scenario`` with ``sets``; the
+    plant's summary. ``plant_args``: ROS arguments of the plant only."""
     with domain_lease() as domain, tempfile.TemporaryDirectory() as logs:
         env = ros_env(domain)
         if dds_profile:
@@ -41,13 +42,14 @@ def fly(scenario, *extra, dds_profile=None):
                     '<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"/>\n')
             env["FASTRTPS_DEFAULT_PROFILES_FILE"] = dds_profile
         params = Path(logs) / "scenario_params.yaml"
-        params.write_text(ros_params_yaml(load_scenario(scenario)))
-        common = ["--params-file", str(params), *extra]
+        params.write_text(ros_params_yaml(load_scenario(scenario, sets=sets)))
+        common = ["--params-file", str(params)]
         nodes = [NodeProcess("reference", "swqa_reference", "reference_node", common, env,
                              logs),
                  NodeProcess("controller", "swqa_controller", "controller_node", common,
                              env, logs)]
-        plant = NodeProcess("plant", "swqa_plant", "plant_node", common, env, logs)
+        plant = NodeProcess("plant", "swqa_plant", "plant_node", common + list(plant_args),
+                            env, logs)
         plant.wait(600)
         for node in nodes:
             node.stop()
@@ -160,8 +162,8 @@ def main():
           f"S2_real {plant_real * 1e6:.1f} us ({plant_real / plant_s2:.2f} x)")
     if args.dds_profile:
         print(f"graph Fast DDS profile: {args.dds_profile}")
-    for label, extra in (("200 Hz", []), ("1 kHz", ["-p", "simulation.control_rate:=1000.0"])):
-        runs = [fly("S2", *extra, dds_profile=args.dds_profile) for _ in range(args.repeats)]
+    for label, sets in (("200 Hz", ()), ("1 kHz", ("simulation.control_rate=1000",))):
+        runs = [fly("S2", dds_profile=args.dds_profile, sets=sets) for _ in range(args.repeats)]
         rtf = statistics.median(r["realtime_factor"] for r in runs)
         wall = statistics.median(r["wall_time"] for r in runs)
         steps = runs[0]["periods"]

@@ -26,7 +26,7 @@
     the default, enough to miss the plant's 1 s command timeout at the start of a
     lock-step run; 0.25 s bounds it, for about 80 kB/s of announcements between the two
     hosts (docs/two-hosts.md has the measurements).
-  - Reliability timers: the same as config/fastdds.xml (1 ms heartbeat, immediate
+  - Reliability timers: the same as config/fastdds.xml (100 ms heartbeat, immediate
     heartbeat response), which the default single-host runs load.
 -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -67,7 +67,7 @@
 
   <publisher profile_name="swqa_writer" is_default_profile="true">
     <times>
-      <heartbeatPeriod><sec>0</sec><nanosec>1000000</nanosec></heartbeatPeriod>
+      <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
     </times>
   </publisher>
   <subscriber profile_name="swqa_reader" is_default_profile="true">

@@ -17,7 +17,9 @@ its last complete chunk, after a warning saying how much of it was recovered.
 """
 
 import json
+import os
 import time
+from pathlib import Path
 
 from rclpy.duration import Duration
 from rclpy.executors import SingleThreadedExecutor
@@ -28,6 +30,7 @@ from swqa_bag.bag_reader import BagError, read_raw
 from swqa_bag.recorder_node import message_class
 from swqa_core.errors import ParameterError
 from swqa_graph.parameters import declare
+from swqa_graph.processes import project_dds_profile
 from swqa_graph.spin import exit_now, run_node
 
 __all__ = ["PlayerNode", "main", "qos_from_profiles"]
@@ -153,9 +156,21 @@ def play_once(node, executor):
     return 0
 
 
+def use_player_dds_profile():
+    """config/fastdds_player.xml in place of the project's default profile (or none): its
+    1 ms heartbeat makes the lock-step's wait for acknowledgements about a millisecond.
+    A profile the user chose is kept."""
+    default = project_dds_profile()
+    current = os.environ.get("FASTRTPS_DEFAULT_PROFILES_FILE")
+    player = Path(default).with_name("fastdds_player.xml") if default else None
+    if player is not None and player.is_file() and current in (None, "", default):
+        os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(player)
+
+
 def main(args=None):
+    use_player_dds_profile()
     exit_now(run_node(PlayerNode, args=args, name="player", body=play_once,
-                              executor_class=SingleThreadedExecutor))
+                      executor_class=SingleThreadedExecutor))
 
 
 if __name__ == "__main__":

@@ -73,7 +73,7 @@ class RecorderNode(Node):
         compression = declare(self, "compression", "lz4", "chunk compression: none, lz4, zstd")
         self.flush_period = declare(self, "flush_period", 0.5,
                                     "[s] a chunk is closed at least this often")
-        self.drain_idle = declare(self, "drain_idle", 0.1,
+        self.drain_idle = declare(self, "drain_idle", 0.05,
                                   "[s] on stop, quiet time that ends the drain")
         self.drain_max = declare(self, "drain_max", 5.0, "[s] on stop, longest drain")
         reject_undeclared(self)
@@ -90,6 +90,7 @@ class RecorderNode(Node):
             self.writer = BagWriter(bag, chunk_size=chunk_size, compression=compression)
         except FileExistsError as exc:
             raise ParameterError(f"parameter bag: {exc}") from None
+        self.version = project_version()     # now, not on the way out (git describe)
         self.wakeup = Wakeup()
         self.readers = {}             # topic -> RawReader
         self.handlers = {}
@@ -213,7 +214,7 @@ class RecorderNode(Node):
                 self.get_logger().error(f"the nodes announced {len(self.scenarios)} different "
                                         f"scenarios; the bag keeps the first")
             stored = {"swqa.resolved_scenario": self.scenarios[0],
-                      "swqa.version": project_version(), "swqa.layout": "2"}
+                      "swqa.version": self.version, "swqa.layout": "2"}
             self.writer.custom_data.update(stored)
             self.writer.add_metadata("swqa", stored)
         self.writer.close()

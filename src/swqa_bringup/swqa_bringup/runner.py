@@ -27,6 +27,7 @@ swqa_link.links (docs/latency.md).
 """
 
 import argparse
+import importlib
 import json
 import os
 import re
@@ -37,11 +38,6 @@ import time
 from datetime import datetime
 from pathlib import Path
 
-from swqa_bag.bag_reader import read_bag
-from swqa_bringup.bag_flight import flight_record, stored_scenario_text
-from swqa_bringup.run_checks import plant_failures, recorder_failures, tick_topic_failures
-from swqa_core.analysis.metrics import scenario_metrics
-from swqa_core.analysis.summary import format_metrics
 from swqa_core.cli.scenario import ros_params_yaml
 from swqa_core.errors import SwqaError
 from swqa_core.scenario import load_scenario, nested, to_yaml
@@ -134,6 +130,7 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
             "-p", "expected_state_subscribers:=1", "-p", "expected_measured_subscribers:=2",
             "-p", "wait_for_recorder:=true"], env, log_dir)
         nodes = [recorder, *relays.values(), *others, plant]
+        _preload_judges()           # while the nodes start, not before
         _supervise(result, nodes, plant, timeout, progress)
         killed = False
         # Stopped in waves along the data's way: a relay delivers what it holds before its
@@ -158,6 +155,10 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
         if code != ExitCode.OK and not any(f.startswith(node.label) for f in result.failures):
             result.failures.append(f"{node.label} exited with code {code}:\n"
                                    + node.output()[-2000:])
+    from swqa_bag.bag_reader import read_bag
+    from swqa_bringup.bag_flight import flight_record, stored_scenario_text
+    from swqa_bringup.run_checks import plant_failures, recorder_failures, tick_topic_failures
+    from swqa_core.analysis.metrics import scenario_metrics
     result.plant = _last_line(plant.output(), "SWQA_PLANT_SUMMARY")
     result.recorder = _last_line(recorder.output(), "SWQA_RECORDER_REPORT")
     result.links = {name: _last_line(relay.output(), "SWQA_LINK_REPORT")
@@ -193,6 +194,18 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
     return result
 
 
+_JUDGES = ("swqa_bag.bag_reader", "swqa_bringup.bag_flight", "swqa_bringup.run_checks",
+           "swqa_core.analysis.metrics", "swqa_core.analysis.summary")
+
+
+def _preload_judges():
+    """Import the modules that read and judge the bag once the nodes are starting: their
+    import (mcap, the metrics) then overlaps the nodes' start-up (0.3 s of swqa-run's
+    start-up and shutdown here); the functions below import from them as usual."""
+    for module in _JUDGES:
+        importlib.import_module(module)
+
+
 def _supervise(result, nodes, plant, timeout, progress):
     """Wait for the plant to finish (its summary line, or its exit); stop early when
     another node dies or on timeout."""
@@ -217,6 +230,7 @@ def _supervise(result, nodes, plant, timeout, progress):
 
 
 def summary_lines(scenario, result, links=()):
+    from swqa_core.analysis.summary import format_metrics
     lines = [f"== {scenario.name} through the ROS graph (ROS_DOMAIN_ID {result.domain}): "
              f"bag {result.bag}"]
     if result.metrics:

@@ -21,7 +21,6 @@ from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterVal
                               ParameterException)
 
 from swqa_core.errors import ParameterError
-from swqa_core.scenario import load_scenario, scenario_keys
 from swqa_core.schema import describe, suggest
 
 __all__ = ["declare", "declare_scenario", "reject_undeclared"]
@@ -65,6 +64,8 @@ def declare(node, name, default, description, **descriptor):
 
 def declare_scenario(node):
     """Declare ``scenario`` and every scenario key; return the resolved Scenario."""
+    # Imported here: the recorder and the player, which declare no scenario, skip it.
+    from swqa_core.scenario import load_scenario, scenario_keys
     name = declare(node, "scenario", "S2", "scenario name under config/scenarios/ or a YAML "
                    "path whose values are the defaults; '' for none (the schema defaults)")
     try:
