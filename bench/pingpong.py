@@ -6,7 +6,9 @@ the middleware's round trip, the floor of one lock-step control period.
 ``--raw`` sends serialized bytes and takes them raw, as the graph's nodes do (no
 rclpy message conversion on either side). ``--attributed`` has the ping side take its
 pongs as the plant takes commands (swqa_graph.rcl_reader: through rcl, woken by a
-semaphore, in its own loop), the echo side as the controller does (events executor).
+semaphore, in its own loop), the echo side as the controller does (events executor),
+and also reports the median cost of the ``publish`` call with that one reader and with
+none.
 """
 
 import argparse
@@ -57,19 +59,28 @@ def ping_attributed(rounds):
     while pub.get_subscription_count() < 1 or reader.publisher_count() < 1:
         time.sleep(0.01)
     time.sleep(0.3)
-    times = []
+    times, publish = [], []
     while len(times) < rounds:
         sent = time.perf_counter()
         pub.publish(msg)
+        publish.append(time.perf_counter() - sent)
         while reader.take() is None:
             reader.wait(time.monotonic() + 1.0)
         times.append(time.perf_counter() - sent)
+    # The same publish with no reader anywhere: what the reader's delivery costs the writer.
+    alone = node.create_publisher(Float64MultiArray, "/nobody", DATA_QOS)
+    unread = []
+    for _ in range(rounds):
+        sent = time.perf_counter()
+        alone.publish(msg)
+        unread.append(time.perf_counter() - sent)
     reader.close()
     rclpy.try_shutdown()
     times.sort()
     return {"median_ms": statistics.median(times) * 1e3,
             "p99_ms": times[int(0.99 * len(times))] * 1e3, "rounds": rounds, "raw": True,
-            "attributed": True}
+            "attributed": True, "publish_us": statistics.median(publish) * 1e6,
+            "publish_unread_us": statistics.median(unread) * 1e6}
 
 
 def ping(rounds, raw):

@@ -19,6 +19,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -60,7 +61,8 @@ def fly(scenario, *plant_args, dds_profile=None, sets=()):
 
 
 def swqa_run(scenario="S2"):
-    """swqa-run as a user runs it: (its wall time [s], the plant's summary)."""
+    """swqa-run as a user runs it: (its wall time [s], the plant's summary, the wall time
+    of each phase of run_scenario [s])."""
     with tempfile.TemporaryDirectory() as bags:
         out = Path(bags) / "summary.json"
         env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
@@ -69,7 +71,66 @@ def swqa_run(scenario="S2"):
                         "--bags-dir", bags, "--json", str(out)], capture_output=True,
                        check=True, env=env, timeout=300)
         wall = time.monotonic() - started
-        return wall, json.loads(out.read_text())["plant"]
+        summary = json.loads(out.read_text())
+        return wall, summary["plant"], summary["phases"]
+
+
+class _SampledNode(NodeProcess):
+    """A NodeProcess whose CPU time (user + system, [s]) a thread samples from /proc until
+    it exits: ``cpu`` = {"main": its main thread (Python, and the middleware's publish and
+    take it calls), "middleware": its other threads (Fast DDS's shared-memory and UDP
+    listeners, its event thread)}, as of the last sample (at most one
+    sampling interval before the exit)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.cpu = {"main": 0.0, "middleware": 0.0}
+        threading.Thread(target=self._sample, daemon=True).start()
+
+    def _sample(self):
+        tick = os.sysconf("SC_CLK_TCK")
+        tasks = Path(f"/proc/{self.proc.pid}/task")
+        while self.proc.returncode is None:
+            cpu = {"main": 0.0, "middleware": 0.0}
+            try:
+                for task in tasks.iterdir():
+                    fields = (task / "stat").read_text().rsplit(")", 1)[1].split()
+                    if fields[0] == "Z":    # exited, not yet reaped: the last sample stays
+                        return
+                    part = "main" if task.name == str(self.proc.pid) else "middleware"
+                    cpu[part] += (int(fields[11]) + int(fields[12])) / tick
+            except (FileNotFoundError, ProcessLookupError):
+                return
+            self.cpu = cpu
+            time.sleep(0.005)
+
+
+def cpu_per_tick(scenario="S2", durations=(5.0, 45.0)):
+    """Each process's CPU time per lock-step tick [s] in swqa-run's graph (with the
+    recorder), split into its main thread and the middleware's threads: the difference of
+    two flights of ``durations`` over the difference of their ticks, so that start-up and
+    shutdown cancel. Returns ({label: {"main": s, "middleware": s}}, ticks, the longer
+    flight's RTF)."""
+    from swqa_bringup.runner import run_scenario
+    cpu, ticks, rtf = [], [], None
+    for duration in durations:
+        sc = load_scenario(scenario, sets=(f"simulation.duration={duration}",))
+        nodes = []
+
+        def start(*args, **kwargs):
+            nodes.append(_SampledNode(*args, **kwargs))
+            return nodes[-1]
+
+        with tempfile.TemporaryDirectory() as bags:
+            result = run_scenario(sc, Path(bags) / "b", node_process=start, say=lambda _: None)
+        if result.failures:
+            raise RuntimeError("\n".join(result.failures))
+        cpu.append({n.label: n.cpu for n in nodes})
+        ticks.append(sc.simulation.control_steps)
+        rtf = result.plant["realtime_factor"]
+    span = ticks[1] - ticks[0]
+    return ({label: {part: (cpu[1][label][part] - cpu[0][label][part]) / span
+                     for part in cpu[0][label]} for label in cpu[0]}, span, rtf)
 
 
 def pingpong(*extra):
@@ -151,7 +212,9 @@ def main():
     rt_msg, rt_raw, rt = pingpong(), pingpong("--raw"), pingpong("--attributed")
     print(f"middleware round trip (2 processes): median {rt_msg['median_ms']:.3f} ms with "
           f"rclpy messages, {rt_raw['median_ms']:.3f} ms with bytes, {rt['median_ms']:.3f} ms "
-          f"(p99 {rt['p99_ms']:.3f}) with bytes taken as the plant takes them")
+          f"(p99 {rt['p99_ms']:.3f}) with bytes taken as the plant takes them; one reliable "
+          f"publish call {rt['publish_us']:.0f} us to a reader in another process, "
+          f"{rt['publish_unread_us']:.0f} us to none")
     compute, plant_s2 = critical_path_compute("S2")
     _, plant_real = critical_path_compute("S2_real")
     floor = rt["median_ms"] * 1e-3 + compute
@@ -171,12 +234,37 @@ def main():
               f"{rtf:.2f} (median of {args.repeats}); {wall / steps * 1e3:.3f} ms per step = "
               f"{wall / steps / (rt['median_ms'] * 1e-3):.2f} round trips")
     runs = [swqa_run("S2") for _ in range(args.repeats)]
-    rtf = statistics.median(p["realtime_factor"] for _, p in runs)
-    overhead = statistics.median(wall - p["wall_time"] for wall, p in runs)
-    total = statistics.median(wall for wall, _ in runs)
+    rtf = statistics.median(p["realtime_factor"] for _, p, _ in runs)
+    overhead = statistics.median(wall - p["wall_time"] for wall, p, _ in runs)
+    total = statistics.median(wall for wall, _, _ in runs)
     print(f"swqa-run S2 (with the recorder): RTF {rtf:.2f} = {rtf / limit:.0%} of the limit "
           f"measured above (target >= 60 %); whole command {total:.2f} s, of which start-up "
           f"and shutdown {overhead:.2f} s (target <= 1.5 s) (medians of {args.repeats})")
+    parts = {"its own start and exit (interpreter, imports, scenario, summary)":
+             [wall - sum(ph.values()) for wall, _, ph in runs],
+             "the domain lease": [ph["lease"] for _, _, ph in runs],
+             "starting the node processes": [ph["launch"] for _, _, ph in runs],
+             "the nodes' start-up to the first tick and the plant's summary after the last":
+             [ph["flight"] - p["wall_time"] for _, p, ph in runs],
+             "stopping the nodes": [ph["stop"] for _, _, ph in runs],
+             "reading and judging the bag": [ph["judge"] for _, _, ph in runs]}
+    plant = {k: statistics.median(p["start_up"][k] for _, p, _ in runs)
+             for k in ("imports", "node", "graph")}
+    print("swqa-run's start-up and shutdown, by phase (medians): " + ", ".join(
+        f"{name} {statistics.median(values):.2f} s" for name, values in parts.items())
+        + f"; of the nodes' start-up, the plant's process spent {plant['imports']:.2f} s "
+        f"from its exec to its node (interpreter, imports, rclpy init), {plant['node']:.2f} s "
+        f"building its node, {plant['graph']:.2f} s waiting for the other nodes and "
+        f"discovery")
+    per_tick, span, rtf_long = cpu_per_tick("S2")
+    loop = sum(sum(parts.values()) for label, parts in per_tick.items() if label != "reference")
+    print(f"CPU per lock-step tick in swqa-run's graph (S2, 45 s minus 5 s of flight, {span} "
+          "ticks; main thread + middleware threads): " + ", ".join(
+              f"{label} {p['main'] * 1e3:.3f} + {p['middleware'] * 1e3:.3f} ms"
+              for label, p in per_tick.items())
+          + f" (the reference's is its start-up publishing); recorder, controller and plant "
+          f"{loop * 1e3:.3f} ms on {os.cpu_count()} cores: a sustained RTF <= "
+          f"{PERIOD * os.cpu_count() / loop:.2f} (the 45 s flight: RTF {rtf_long:.2f})")
     r = fly("S2", "-p", "mode:=realtime", dds_profile=args.dds_profile)
     print(f"real-time S2 at 200 Hz: wall {r['wall_time']:.3f} s, period p50 "
           f"{r['period_p50'] * 1e3:.3f} ms, p99 {r['period_p99'] * 1e3:.3f} ms, max "

@@ -38,7 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
-from swqa_core.analysis.docblocks import markdown_table, update_blocks
+from swqa_core.analysis.docblocks import markdown_table, print_blocks, update_blocks
 from swqa_core.analysis.metrics import scenario_metrics
 from swqa_core.control.base import Command
 from swqa_core.control.factory import make_controller
@@ -343,9 +343,7 @@ def main(argv=None):
         measured = realtime(say=lambda text: print(text, flush=True))
         blocks["latency_realtime"] = realtime_block(measured, rows, started,
                                                     time.perf_counter() - clock, load)
-    for name, lines in blocks.items():
-        print(f"\n## {name}")
-        print("\n".join(lines))
+    print_blocks(blocks)
     if args.update_doc:
         update_blocks(args.update_doc, blocks)
     if args.figures:

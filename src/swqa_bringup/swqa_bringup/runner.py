@@ -72,6 +72,16 @@ class RunResult:
         self.exit_codes = {}
         self.domain = None
         self.links = {}         # link name -> the relay's report
+        self.marks = [("start", time.monotonic())]     # (phase ended, monotonic [s])
+
+    def mark(self, phase):
+        """Note that ``phase`` ended now."""
+        self.marks.append((phase, time.monotonic()))
+
+    def phases(self):
+        """Wall time [s] of each phase of run_scenario, in order: {phase: seconds}."""
+        return {name: round(t - self.marks[i][1], 4)
+                for i, (name, t) in enumerate(self.marks[1:])}
 
 
 def explicit_domain(value=None):
@@ -110,6 +120,7 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
     controller = controller or executable("swqa_controller", "controller_node")
     with domain_lease(domain, report=say) as leased:
         result.domain = leased
+        result.mark("lease")
         say(f"swqa-run: ROS_DOMAIN_ID={leased} (watch it live with this ROS_DOMAIN_ID and "
             f"ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST)")
         env = ros_env(leased)
@@ -130,8 +141,10 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
             "-p", "expected_state_subscribers:=1", "-p", "expected_measured_subscribers:=2",
             "-p", "wait_for_recorder:=true"], env, log_dir)
         nodes = [recorder, *relays.values(), *others, plant]
+        result.mark("launch")
         _preload_judges()           # while the nodes start, not before
         _supervise(result, nodes, plant, timeout, progress)
+        result.mark("flight")
         killed = False
         # Stopped in waves along the data's way: a relay delivers what it holds before its
         # reader stops; the recorder last, once every writer has flushed what it sent.
@@ -150,6 +163,7 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
                 result.exit_codes.setdefault(node.label, code)
         if killed:
             clean_shared_memory()
+        result.mark("stop")
     for node in nodes:
         code = result.exit_codes[node.label]
         if code != ExitCode.OK and not any(f.startswith(node.label) for f in result.failures):
@@ -191,6 +205,7 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
     result.metrics = scenario_metrics(record, scenario)
     if not result.metrics["no_fall"]:
         result.failures.append("the aircraft fell (no-fall criterion violated)")
+    result.mark("judge")
     return result
 
 
@@ -330,7 +345,7 @@ def main(argv=None):
         Path(args.json).write_text(json.dumps({
             "scenario": scenario.name, "bag": str(bag_dir), "domain": result.domain,
             "metrics": result.metrics, "plant": result.plant, "recorder": result.recorder,
-            "counts": result.counts, "links": result.links,
+            "counts": result.counts, "links": result.links, "phases": result.phases(),
             "failures": result.failures}, indent=2))
     if result.failures:
         print("FAILED: " + "\n        ".join(result.failures), file=sys.stderr)

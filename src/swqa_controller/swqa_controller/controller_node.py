@@ -114,9 +114,12 @@ class ControllerNode(Node):
         self.command_pub.publish(command_cdr(cmd, n, state_msg.t))
         margin = self._margin(cmd) if self.design is not None else 0.0
         self.status_pub.publish(status_cdr(cmd, n, state_msg.t, self.law_name, elapsed, margin))
+        # Drop the ticks up to n one by one: the references of the whole flight are here
+        # from the start, and rebuilding the dicts at every tick grew with the flight.
+        for k in range(self.next_tick, n + 1):
+            self.states.pop(k, None)
+            self.references.pop(k, None)
         self.next_tick = n + 1
-        self.states = {k: v for k, v in self.states.items() if k > n}
-        self.references = {k: v for k, v in self.references.items() if k > n}
 
 
 def main(args=None):

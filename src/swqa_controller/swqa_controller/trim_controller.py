@@ -34,6 +34,7 @@ class TrimController(Node):
         super().__init__("swqa_trim_controller")
         self.states = {}        # sequence -> MeasuredState waiting for its reference
         self.references = {}    # sequence -> ReferenceState waiting for its state
+        self.pruned = 0         # references below this tick are gone
         self.pub = self.create_publisher(ControlCommand, topics.COMMAND, topics.DATA_QOS)
         self.create_subscription(MeasuredState, topics.MEASURED_STATE, self.on_state, topics.DATA_QOS)
         # The reference node publishes the whole path at start-up: a history for every
@@ -60,9 +61,11 @@ class TrimController(Node):
         cmd.header.stamp = state.header.stamp
         cmd.header.frame_id = "body"
         self.pub.publish(cmd)
-        # References of ticks already answered are never needed again.
-        for old in [k for k in self.references if k < n]:
-            del self.references[old]
+        # References of ticks already answered are never needed again (pruned tick by
+        # tick: a scan of the whole path at every tick would grow with the flight).
+        for old in range(self.pruned, n):
+            self.references.pop(old, None)
+        self.pruned = max(self.pruned, n)
 
 
 def main(args=None):

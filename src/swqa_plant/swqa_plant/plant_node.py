@@ -34,7 +34,7 @@ from swqa_graph.conversions import (clock_cdr, decode_command, measured_state_cd
 from swqa_graph.exit_codes import ExitCode
 from swqa_graph.parameters import declare, declare_scenario, reject_undeclared
 from swqa_graph.scenario_topic import announce_scenario
-from swqa_graph.spin import main_wrapper, stop_requested
+from swqa_graph.spin import main_wrapper, process_age, stop_requested
 from swqa_plant.arbiter import FAILSAFES, MODES, CommandArbiter, Publisher, StartGate
 
 _GATE_POLL = 0.01          # [s] how often the start gate looks at the graph
@@ -44,6 +44,9 @@ _PROGRESS = 0.25           # [s of sim time] between progress lines
 
 class PlantNode(Node):
     def __init__(self):
+        # Where the run's start-up goes [s]: this process's start to here (interpreter,
+        # imports, rclpy init), the node's construction, the wait for the graph.
+        self.start_up = {"imports": process_age()}
         super().__init__("swqa_plant")
         self.scenario = sc = declare_scenario(self)
         self._declare_node_parameters()
@@ -82,6 +85,7 @@ class PlantNode(Node):
             f"{1.0 / sim.control_rate:g} s, RK4 at {sim.plant_rate:g} Hz, disturbance "
             f"{sc.disturbance.type}; QoS data {topics.describe_qos(topics.DATA_QOS)}, "
             f"clock {topics.describe_qos(topics.CLOCK_QOS)}")
+        self.start_up["node"] = process_age() - self.start_up["imports"]
 
     def _declare_node_parameters(self):
         self.mode = declare(self, "mode", "lock_step", "lock_step or realtime",
@@ -170,6 +174,7 @@ class PlantNode(Node):
             return
         self.arbiter.start(publishers[0], time.monotonic())
         self.run_wall_start = time.monotonic()
+        self.start_up["graph"] = process_age() - sum(self.start_up.values())
         self.get_logger().info(f"graph complete: starting; commands from {publishers[0].label}")
         self.publish_state()
 
@@ -258,7 +263,8 @@ class PlantNode(Node):
                    "stale": a.stale, "foreign": a.foreign,
                    "foreign_publishers": [p.label for p in a.foreign_publishers],
                    "wall_time": wall, "sim_time": self.sim.tick_time(a.tick),
-                   "realtime_factor": self.sim.tick_time(a.tick) / max(wall, 1e-9)}
+                   "realtime_factor": self.sim.tick_time(a.tick) / max(wall, 1e-9),
+                   "start_up": {k: round(v, 3) for k, v in self.start_up.items()}}
         if len(self.tick_walls) > 2:
             periods = np.diff(self.tick_walls)
             summary.update(period_p50=float(np.percentile(periods, 50)),

@@ -8,7 +8,7 @@ are current (``stale_blocks``).
 import re
 from pathlib import Path
 
-__all__ = ["update_blocks", "stale_blocks", "markdown_table"]
+__all__ = ["update_blocks", "stale_blocks", "markdown_table", "print_blocks"]
 
 
 def _pattern(name):
@@ -27,6 +27,13 @@ def update_blocks(path, blocks):
         body = "\n".join(lines) + "\n"
         text = pattern.sub(lambda m: m.group(1) + body + m.group(3), text)
     Path(path).write_text(text)
+
+
+def print_blocks(blocks):
+    """Print each block ``name -> lines`` under a ``## name`` heading (a report's output)."""
+    for name, lines in blocks.items():
+        print(f"\n## {name}")
+        print("\n".join(lines))
 
 
 def stale_blocks(path, blocks):

@@ -24,7 +24,7 @@ from ..model.noise import random_stream
 from ..model.wind import DrydenTurbulence
 from ..scenario import load_scenario
 from ..sim.simulate import simulate
-from .docblocks import markdown_table, update_blocks
+from .docblocks import markdown_table, print_blocks, update_blocks
 from .metrics import scenario_metrics
 
 __all__ = ["FLIGHTS", "SEEDS", "compute", "blocks", "figures", "main"]
@@ -196,9 +196,7 @@ def main(argv=None):
     started = time.perf_counter()
     res = compute()
     out = blocks(res)
-    for name, lines in out.items():
-        print(f"\n## {name}")
-        print("\n".join(lines))
+    print_blocks(out)
     if args.update_doc:
         update_blocks(args.update_doc, out)
     if args.figures:

@@ -18,7 +18,7 @@ import numpy as np
 from ..design.beard_jones import coefficients_from_poles, design_beard_jones
 from ..design.linear_model import input_matrix, model_matrices
 from ..design.lq_design import lq_design, stability_margins
-from .docblocks import markdown_table, update_blocks
+from .docblocks import markdown_table, print_blocks, update_blocks
 from .metrics import scenario_metrics
 from ..paper_values import ABAR_V2, BJ_GAINS, BJ_POLES, EIG_V5, F_V4, TABLE_I, TABLE_II
 from ..scenario import load_scenario
@@ -185,9 +185,7 @@ def main(argv=None):
     args = parser.parse_args(argv)
     started = time.perf_counter()
     res = compute()
-    for name, lines in blocks(res).items():
-        print(f"\n## {name}")
-        print("\n".join(lines))
+    print_blocks(blocks(res))
     if args.json:
         Path(args.json).write_text(json.dumps(res, indent=1, default=float))
     if args.update_doc:

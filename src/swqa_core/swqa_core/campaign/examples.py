@@ -16,7 +16,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from ..analysis.docblocks import markdown_table, update_blocks
+from ..analysis.docblocks import markdown_table, print_blocks, update_blocks
 from .parallel import run_campaign
 from .report import figures, summary, worst_table
 from .spec import load_campaign
@@ -70,9 +70,7 @@ def main(argv=None):
     with tempfile.TemporaryDirectory(prefix="swqa_examples_") as scratch:
         runs = run_examples(args.keep or scratch)
         out = blocks(runs)
-        for name, lines in out.items():
-            print(f"\n## {name}")
-            print("\n".join(lines))
+        print_blocks(out)
         for name, (directory, wall) in runs.items():
             print(f"{name}: {wall:.1f} s")
             if args.figures:

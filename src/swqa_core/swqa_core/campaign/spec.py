@@ -30,13 +30,12 @@ scenario's, flight by flight (a flight that fails one is recorded with its reaso
 
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import yaml
 
 from ..errors import ParameterError
 from ..schema import coerce, suggest
-from ..scenario.config_paths import config_dir
+from ..scenario.config_paths import resolve_config_path
 from ..scenario.loader import load_scenario, scenario_keys
 
 __all__ = ["Distribution", "CampaignSpec", "load_campaign", "campaign_from_mapping",
@@ -128,14 +127,7 @@ class CampaignSpec:
 
 def resolve_campaign_path(name_or_path):
     """A campaign given as a path, or as a name under ``config/campaigns/``."""
-    path = Path(name_or_path)
-    if path.suffix in (".yaml", ".yml") and path.is_file():
-        return path
-    candidate = config_dir() / "campaigns" / f"{name_or_path}.yaml"
-    if candidate.is_file():
-        return candidate
-    raise FileNotFoundError(f"no campaign {name_or_path!r}: not a file and not in "
-                            f"{config_dir() / 'campaigns'}")
+    return resolve_config_path("campaigns", name_or_path)
 
 
 def load_campaign(name_or_path):

@@ -3,7 +3,7 @@
 import os
 from pathlib import Path
 
-__all__ = ["config_dir", "resolve_scenario_path"]
+__all__ = ["config_dir", "resolve_config_path", "resolve_scenario_path"]
 
 
 def config_dir():
@@ -27,15 +27,24 @@ def config_dir():
     raise FileNotFoundError("no config/scenarios/S1.yaml found; set SWQA_CONFIG_DIR")
 
 
-def resolve_scenario_path(name_or_path):
-    """A scenario given as a path, or as a name under ``config/scenarios/`` (``S2``)."""
+def resolve_config_path(kind, name_or_path):
+    """A file of ``config/<kind>/`` given as a path, or by its name (``S2``).
+
+    A path to an existing ``.yaml`` file wins; then ``config/<kind>/<name>.yaml``; then any
+    other existing path. FileNotFoundError names the kind and where it looked.
+    """
     path = Path(name_or_path)
-    if path.suffix in (".yaml", ".yml") and path.exists():
+    if path.suffix in (".yaml", ".yml") and path.is_file():
         return path
-    candidate = config_dir() / "scenarios" / f"{name_or_path}.yaml"
+    candidate = config_dir() / kind / f"{name_or_path}.yaml"
     if candidate.is_file():
         return candidate
-    if path.exists():
+    if path.is_file():
         return path
-    raise FileNotFoundError(
-        f"no scenario {name_or_path!r}: not a file and not in {config_dir() / 'scenarios'}")
+    raise FileNotFoundError(f"no {kind[:-1]} {name_or_path!r}: not a file and not in "
+                            f"{config_dir() / kind}")
+
+
+def resolve_scenario_path(name_or_path):
+    """A scenario given as a path, or as a name under ``config/scenarios/`` (``S2``)."""
+    return resolve_config_path("scenarios", name_or_path)
