@@ -33,6 +33,8 @@ SENTINEL = 123.456   # the foreign controller's thrust (tests/foreign_controller
      "design.Q0 = [1.0, 1.0] (ROS parameter): must have 6 values"),
     ("swqa_controller", "controller_node", ["-p", "scenario:=no_such_scenario"], "scenario"),
     ("swqa_bag", "recorder", ["-p", "compression:=rar", "-p", "bag:=/tmp/x"], "compression"),
+    ("swqa_bag", "recorder", ["-p", "batch_period:=2.0", "-p", "bag:=/tmp/x"],
+     "parameter batch_period must be in [0, min(flush_period, 1 s)], got 2.0"),
     ("swqa_bag", "recorder", ["-p", "bag:=/tmp/x", "-p", "path.t_N:=5.0"],
      "unknown parameter path.t_N"),
 ])

@@ -57,9 +57,19 @@ def test_lockstep_equals_offline(graph, probe, name, changes):
     x = np.array([m.incremental_state for m in statuses])
     assert np.max(np.abs(x - np.array([o.x for o in offline.outputs]))) <= 1e-9
     assert info["periods"] == n
+    # Its writers keep the whole flight: a full keep-last history costs each publish.
+    assert (f"states and /clock reliable, transient_local, keep_last depth {n + 1}"
+            in plant.output()), plant.output()[-1500:]
     if changes:       # the change reached the flight: it is not the plain scenario's
         plain = simulate(load_scenario(name)).record.state
         assert np.max(np.abs(plain - offline.record.state)) > 1e-3
+
+
+def test_tick_writers_keep_the_flight_up_to_a_cap():
+    assert topics.tick_qos(9001).depth == 9001
+    assert topics.tick_qos(10).depth == topics.HISTORY_DEPTH
+    assert topics.tick_qos(10 ** 7).depth == topics.TICK_HISTORY_MAX
+    assert topics.flight_qos(10 ** 7).depth == 10 ** 7      # the reference: every tick
 
 
 def test_two_runs_are_identical(graph, probe):

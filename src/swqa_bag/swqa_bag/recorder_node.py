@@ -9,7 +9,9 @@ Its subscriptions are swqa_graph.rcl_reader RawReaders sharing one Wakeup, read 
 loop of its own rather than an executor: each message comes with its receive and send
 times (the log and publish times of the bag), and after each wake-up the loop takes every
 pending message of every topic, at a fraction of an executor's cost per message
-(bench/record.py), which matters on a lock-step's two cores.
+(bench/record.py), which matters on a lock-step's two cores. Once recording it takes in
+batches, ``batch_period`` apart: a third less CPU per lock-step tick than waking for each
+message (bench/sil.py prints the CPU per tick).
 
 SIGINT or SIGTERM: it keeps taking the messages received before the signal (each
 topic's queue is drained until a message received after the signal shows up on it, or
@@ -76,6 +78,10 @@ class RecorderNode(Node):
         self.drain_idle = declare(self, "drain_idle", 0.05,
                                   "[s] on stop, quiet time that ends the drain")
         self.drain_max = declare(self, "drain_max", 5.0, "[s] on stop, longest drain")
+        self.batch_period = declare(
+            self, "batch_period", 0.01,
+            "[s] once recording, wait this long after a take before the next: one wake-up "
+            "per batch, not per message (0: take each message as it comes)")
         reject_undeclared(self)
         if not bag:
             raise ParameterError("parameter bag is required (the output bag directory)")
@@ -84,6 +90,9 @@ class RecorderNode(Node):
                                  f"{', '.join(COMPRESSIONS)}")
         if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1024:
             raise ParameterError(f"parameter chunk_size must be an integer >= 1024, got {chunk_size!r}")
+        if not 0.0 <= self.batch_period <= min(self.flush_period, 1.0):
+            raise ParameterError(f"parameter batch_period must be in [0, min(flush_period, "
+                                 f"1 s)], got {self.batch_period!r}")
         if not self.topic_names or any(not t.startswith("/") for t in self.topic_names):
             raise ParameterError("parameter topics must list absolute topic names")
         try:
@@ -240,7 +249,12 @@ def record_until_signal(node, executor):
         if now >= next_flush:
             node.writer.flush()
             next_flush = now + node.flush_period
-        if not node.take_pending():
+        if node.take_pending():
+            # Nothing waits on the recorder: its readers' histories hold every sample
+            # while it sleeps, and fewer wake-ups leave the two cores to the loop.
+            if complete and node.batch_period > 0:
+                time.sleep(node.batch_period)
+        else:
             deadline = next_flush if complete else min(next_flush, next_discovery)
             node.wakeup.wait(min(deadline, time.monotonic() + 0.05))
     node.begin_stop()

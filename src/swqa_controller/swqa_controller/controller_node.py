@@ -46,13 +46,14 @@ class ControllerNode(Node):
         self.references = {}
         self.next_tick = 0
         self.rejected = 0
-        self.command_pub = self.create_publisher(ControlCommand, topics.COMMAND, topics.DATA_QOS)
-        self.status_pub = self.create_publisher(ControllerStatus, topics.STATUS, topics.DATA_QOS)
+        qos = topics.tick_qos(self.sim.control_steps + 1)    # never full during the flight
+        self.command_pub = self.create_publisher(ControlCommand, topics.COMMAND, qos)
+        self.status_pub = self.create_publisher(ControllerStatus, topics.STATUS, qos)
         # Raw subscriptions: the messages are decoded by swqa_graph.cdr (see conversions).
         self.create_subscription(MeasuredState, topics.MEASURED_STATE, self.on_state,
                                  topics.DATA_QOS, raw=True)
         self.create_subscription(ReferenceState, topics.REFERENCE, self.on_reference,
-                                 topics.reference_qos(self.sim.control_steps + 1), raw=True)
+                                 topics.flight_qos(self.sim.control_steps + 1), raw=True)
         announce_scenario(self, sc)
         if self.design is not None:
             m = self.design.margins
@@ -62,7 +63,9 @@ class ControllerNode(Node):
         else:
             law = self.law_name
         self.get_logger().info(f"scenario {sc.name}: {law}, {self.sim.control_rate:g} Hz; "
-                               f"QoS {topics.describe_qos(topics.DATA_QOS)}")
+                               f"QoS of the measured state {topics.describe_qos(topics.DATA_QOS)}"
+                               f", of its command and status "
+                               f"{topics.describe_qos(self.command_pub.qos_profile)}")
 
     def _reject(self, reason):
         self.rejected += 1

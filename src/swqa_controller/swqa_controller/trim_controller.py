@@ -10,7 +10,7 @@ It is also the template for swapping in a controller of your own (``swqa-run S1
 - subscribe ``/swqa/plant/measured_state`` (MeasuredState: what the sensors report) and
   ``/swqa/reference`` (ReferenceState: the reference node publishes every tick at start-up,
   latched, so the reference of tick n is there long before the state; subscribe with a
-  history that holds them all, swqa_graph.topics.reference_qos);
+  history that holds them all, swqa_graph.topics.flight_qos);
 - publish one ``/swqa/controller/command`` (ControlCommand) per state, with
   ``sequence`` = the state's ``sequence``; in lock-step the plant waits for it and
   rejects (and counts) any other sequence or a non-finite value;
@@ -38,9 +38,9 @@ class TrimController(Node):
         self.pub = self.create_publisher(ControlCommand, topics.COMMAND, topics.DATA_QOS)
         self.create_subscription(MeasuredState, topics.MEASURED_STATE, self.on_state, topics.DATA_QOS)
         # The reference node publishes the whole path at start-up: a history for every
-        # tick of a long flight (10 min at 200 Hz) keeps the first ticks (topics.reference_qos).
+        # tick of a long flight (10 min at 200 Hz) keeps the first ticks (topics.flight_qos).
         self.create_subscription(ReferenceState, topics.REFERENCE, self.on_reference,
-                                 topics.reference_qos(120_001))
+                                 topics.flight_qos(120_001))
         self.get_logger().info("open loop: trim of the reference only, no feedback")
 
     def on_state(self, msg):

@@ -4,7 +4,7 @@ Data topics are RELIABLE (lock-step must never lose a message) and TRANSIENT_LOC
 history of ``HISTORY_DEPTH``: a subscriber whose match completes a little after the first
 messages (discovery is asynchronous) still receives them, so the start of a run is never
 missed, and a reader may fall that many samples behind before it loses any. The
-reference, published whole at start-up, keeps every tick (``reference_qos``).
+reference, published whole at start-up, keeps every tick (``flight_qos``).
 /clock is published with the same history, so a reliable recorder keeps every tick (with
 a history of 1 a busy reader could lose samples, which are replaced before it takes
 them); the rclpy time source subscribes to it BEST_EFFORT and volatile, which is
@@ -19,8 +19,8 @@ from swqa_graph.names import (CLOCK, COMMAND, GRAPH_TOPICS, HISTORY_DEPTH,  # no
                               SCENARIO, STATUS, TICK_TOPICS)
 
 __all__ = ["REFERENCE", "PLANT_STATE", "MEASURED_STATE", "COMMAND", "STATUS", "CLOCK",
-           "SCENARIO", "RECORDER_READY", "DATA_QOS", "CLOCK_QOS", "LATCHED_QOS", "reference_qos",
-           "GRAPH_TOPICS", "TICK_TOPICS", "HISTORY_DEPTH", "describe_qos"]
+           "SCENARIO", "RECORDER_READY", "DATA_QOS", "CLOCK_QOS", "LATCHED_QOS", "flight_qos",
+           "tick_qos", "TICK_HISTORY_MAX", "GRAPH_TOPICS", "TICK_TOPICS", "HISTORY_DEPTH", "describe_qos"]
 
 DATA_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=HISTORY_DEPTH,
                       reliability=ReliabilityPolicy.RELIABLE,
@@ -28,13 +28,25 @@ DATA_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=HISTORY_DEPTH,
 CLOCK_QOS = DATA_QOS
 
 
-def reference_qos(ticks):
-    """The reference's QoS: latched like the data topics, with a history of every tick of a
-    flight (``ticks``; at least HISTORY_DEPTH), since the reference node publishes the
-    whole path at start-up. Its readers use the same, so none drops the first ticks."""
+def flight_qos(ticks):
+    """Latched and reliable like DATA_QOS, with a history of every tick of a flight
+    (``ticks``; at least HISTORY_DEPTH): the reference node publishes the whole path at
+    start-up with it, and its readers use the same, so none drops the first ticks."""
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=max(HISTORY_DEPTH, ticks),
                       reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+TICK_HISTORY_MAX = 100_000   # samples a tick topic's writer keeps at most (~30 MB of states)
+
+
+def tick_qos(ticks):
+    """The QoS of the writers of tick topics (states, /clock, command, status): flight_qos
+    up to TICK_HISTORY_MAX. Once a keep-last history is full, every publish also removes
+    the oldest sample, which cost 0.07 ms per lock-step tick here (0.26 -> 0.33 ms from
+    tick 1000 on with a history of 1000; docs/design.md): a flight's writers never fill
+    theirs, up to 100 000 ticks (500 s at 200 Hz)."""
+    return flight_qos(min(ticks, TICK_HISTORY_MAX))
 
 
 LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,

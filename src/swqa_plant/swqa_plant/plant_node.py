@@ -71,10 +71,10 @@ class PlantNode(Node):
         self.tick_walls = []
         self.progress_every = max(1, int(round(_PROGRESS * sim.control_rate)))
 
-        self.state_pub = self.create_publisher(PlantState, topics.PLANT_STATE, topics.DATA_QOS)
-        self.measured_pub = self.create_publisher(MeasuredState, topics.MEASURED_STATE,
-                                                  topics.DATA_QOS)
-        self.clock_pub = self.create_publisher(Clock, topics.CLOCK, topics.CLOCK_QOS)
+        qos = topics.tick_qos(sim.control_steps + 1)     # never full during the flight
+        self.state_pub = self.create_publisher(PlantState, topics.PLANT_STATE, qos)
+        self.measured_pub = self.create_publisher(MeasuredState, topics.MEASURED_STATE, qos)
+        self.clock_pub = self.create_publisher(Clock, topics.CLOCK, qos)
         self.commands = RawReader(self, ControlCommand, topics.COMMAND, topics.DATA_QOS)
         if self.wait_for_recorder:
             self.create_subscription(Bool, topics.RECORDER_READY, self.on_recorder_ready,
@@ -83,8 +83,8 @@ class PlantNode(Node):
         self.get_logger().info(
             f"scenario {sc.name}: {self.mode}, {sim.control_steps} periods of "
             f"{1.0 / sim.control_rate:g} s, RK4 at {sim.plant_rate:g} Hz, disturbance "
-            f"{sc.disturbance.type}; QoS data {topics.describe_qos(topics.DATA_QOS)}, "
-            f"clock {topics.describe_qos(topics.CLOCK_QOS)}")
+            f"{sc.disturbance.type}; QoS of its states and /clock {topics.describe_qos(qos)}, "
+            f"of the command {topics.describe_qos(topics.DATA_QOS)}")
         self.start_up["node"] = process_age() - self.start_up["imports"]
 
     def _declare_node_parameters(self):

@@ -3,7 +3,7 @@ tick, all of them at start-up.
 
 The reference is a pure function of time (swqa_core ReferencePath, on the design model of
 the scenario), so the node publishes every tick's sample, t_0 .. t_N, as soon as it
-starts, on a latched topic whose history holds them all (topics.reference_qos): a
+starts, on a latched topic whose history holds them all (topics.flight_qos): a
 controller holds the reference of tick n long before the state of tick n, and during the
 flight the reference costs the graph nothing (no clock to follow, no message per tick on
 the lock-step's two cores). The node then stays up, so a late subscriber still gets the
@@ -28,7 +28,7 @@ class ReferenceNode(Node):
         path = self.scenario.reference_path()
         sim = self.scenario.simulation
         ticks = sim.control_steps + 1
-        qos = topics.reference_qos(ticks)
+        qos = topics.flight_qos(ticks)
         self.pub = self.create_publisher(ReferenceState, topics.REFERENCE, qos)
         for n in range(ticks):
             self.pub.publish(reference_cdr(path.sample(sim.tick_time(n)), n))
