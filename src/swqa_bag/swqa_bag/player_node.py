@@ -90,7 +90,7 @@ class PlayerNode(Node):
         missing = [t for t in selected if t not in self.contents.types]
         if missing:
             raise ParameterError(f"parameter topics: not in the bag: {', '.join(missing)}")
-        self.publishers_ = {}
+        self.topic_publishers = {}
         for topic in selected:
             qos = qos_from_profiles(self.contents.qos.get(topic))
             type_name = self.contents.types[topic]
@@ -99,8 +99,9 @@ class PlayerNode(Node):
             except (ImportError, AttributeError, ValueError):
                 raise ParameterError(f"parameter bag: {self.contents.file}: {topic} has type "
                                      f"{type_name!r}, not an installed message type") from None
-            self.publishers_[topic] = self.create_publisher(cls, renames.get(topic, topic), qos)
-        self.queue = [m for m in self.contents.messages if m[0] in self.publishers_]
+            self.topic_publishers[topic] = self.create_publisher(
+                cls, renames.get(topic, topic), qos)
+        self.queue = [m for m in self.contents.messages if m[0] in self.topic_publishers]
         self.sent = {t: 0 for t in selected}
         self.unacked = 0
         self.get_logger().info(f"playing {len(self.queue)} messages of {', '.join(selected)} "
@@ -110,10 +111,10 @@ class PlayerNode(Node):
         end = time.monotonic() + self.wait_timeout
         while time.monotonic() < end:
             if all(p.get_subscription_count() >= self.min_subscribers
-                   for p in self.publishers_.values()):
+                   for p in self.topic_publishers.values()):
                 return True
             executor.spin_once(timeout_sec=0.02)
-        lacking = [t for t, p in self.publishers_.items()
+        lacking = [t for t, p in self.topic_publishers.items()
                    if p.get_subscription_count() < self.min_subscribers]
         self.get_logger().warning(f"starting without subscribers on {', '.join(lacking)}")
         return False
@@ -133,7 +134,7 @@ class PlayerNode(Node):
                     if now >= due:
                         break
                     time.sleep(min(due - now, 0.002))
-            pub = self.publishers_[topic]
+            pub = self.topic_publishers[topic]
             pub.publish(data)
             self.sent[topic] += 1
             if self.mode == "lock_step" and not pub.wait_for_all_acked(ack):

@@ -126,7 +126,7 @@ class ControllerNode(Node):
 
 
 def main(args=None):
-    main_wrapper(ControllerNode, "controller_node")
+    main_wrapper(ControllerNode, "controller_node", args=args)
 
 
 if __name__ == "__main__":

@@ -69,7 +69,7 @@ class TrimController(Node):
 
 
 def main(args=None):
-    main_wrapper(TrimController, "trim_controller")
+    main_wrapper(TrimController, "trim_controller", args=args)
 
 
 if __name__ == "__main__":

@@ -275,7 +275,7 @@ class LinkRelay(Node):
 
 
 def main(args=None):
-    main_wrapper(LinkRelay, "link_relay", body=LinkRelay.run)
+    main_wrapper(LinkRelay, "link_relay", args=args, body=LinkRelay.run)
 
 
 if __name__ == "__main__":

@@ -280,7 +280,7 @@ class PlantNode(Node):
 
 
 def main(args=None):
-    main_wrapper(PlantNode, "plant_node", body=PlantNode.run)
+    main_wrapper(PlantNode, "plant_node", args=args, body=PlantNode.run)
 
 
 if __name__ == "__main__":

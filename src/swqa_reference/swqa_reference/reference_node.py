@@ -39,7 +39,7 @@ class ReferenceNode(Node):
 
 
 def main(args=None):
-    main_wrapper(ReferenceNode, "reference_node")
+    main_wrapper(ReferenceNode, "reference_node", args=args)
 
 
 if __name__ == "__main__":
