@@ -1,4 +1,4 @@
-"""Campaigns (issue #10, docs/campaigns.md): the spec's checks, the distributions, each
+"""Campaigns (docs/campaigns.md): the spec's checks, the distributions, each
 flight of the batch engine against its own single offline run, Dask against in-process,
 resuming after a kill, and the report."""
 

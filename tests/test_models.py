@@ -1,4 +1,4 @@
-"""The plant's models (issue #9, docs/models.md): stall aerodynamics, wind, actuators,
+"""The plant's models (docs/models.md): stall aerodynamics, wind, actuators,
 sensors and seeds. Hand values are computed here from the printed formulas, not with the
 functions under test."""
 
