@@ -1,15 +1,17 @@
 """Topic names of the SWQA graph (swqa_graph.names) and the QoS of each, in one place.
 
-Data topics are RELIABLE (lock-step must never lose a message) and TRANSIENT_LOCAL with a
-history of ``HISTORY_DEPTH``: a subscriber whose match completes a little after the first
-messages (discovery is asynchronous) still receives them, so the start of a run is never
-missed, and a reader may fall that many samples behind before it loses any. The
-reference, published whole at start-up, keeps every tick (``flight_qos``).
-/clock is published with the same history, so a reliable recorder keeps every tick (with
-a history of 1 a busy reader could lose samples, which are replaced before it takes
-them); the rclpy time source subscribes to it BEST_EFFORT and volatile, which is
-compatible and gets the latest sample only. The scenario and the recorder's ready signal
-are latched: one sample each, kept for late joiners.
+Data topics are RELIABLE (lock-step must never lose a message) and TRANSIENT_LOCAL. Their
+readers keep ``HISTORY_DEPTH`` samples (DATA_QOS): a subscriber whose match completes a
+little after the first messages (discovery is asynchronous) still receives them, so the
+start of a run is never missed, and a reader may fall that many samples behind before it
+loses any. Their writers keep every tick of the flight, up to 100 000 (``tick_qos``): a
+full keep-last history makes every publish also remove the oldest sample. The reference,
+published whole at start-up, keeps every tick (``flight_qos``). /clock is published like
+the data topics, so a reliable recorder keeps every tick (with a history of 1 a busy
+reader could lose samples, which are replaced before it takes them); the rclpy time source
+subscribes to it BEST_EFFORT and volatile, which is compatible and gets the latest sample
+only (CLOCK_QOS: what a reliable /clock reader uses). The scenario and the recorder's
+ready signal are latched: one sample each, kept for late joiners.
 """
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -20,7 +22,8 @@ from swqa_graph.names import (CLOCK, COMMAND, GRAPH_TOPICS, HISTORY_DEPTH,  # no
 
 __all__ = ["REFERENCE", "PLANT_STATE", "MEASURED_STATE", "COMMAND", "STATUS", "CLOCK",
            "SCENARIO", "RECORDER_READY", "DATA_QOS", "CLOCK_QOS", "LATCHED_QOS", "flight_qos",
-           "tick_qos", "TICK_HISTORY_MAX", "GRAPH_TOPICS", "TICK_TOPICS", "HISTORY_DEPTH", "describe_qos"]
+           "tick_qos", "TICK_HISTORY_MAX", "GRAPH_TOPICS", "TICK_TOPICS", "HISTORY_DEPTH",
+           "describe_qos"]
 
 DATA_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=HISTORY_DEPTH,
                       reliability=ReliabilityPolicy.RELIABLE,
