@@ -25,7 +25,7 @@ from pathlib import Path
 
 from swqa_core.cli.scenario import ros_params_yaml
 from swqa_core.scenario import load_scenario
-from swqa_graph.processes import NodeProcess, domain_lease, executable, ros_env
+from swqa_graph.processes import NodeProcess, domain_lease, executable, proc_stat, ros_env
 
 HERE = Path(__file__).resolve().parent
 PERIOD = 5e-3          # [s] 200 Hz
@@ -94,7 +94,7 @@ class _SampledNode(NodeProcess):
             cpu = {"main": 0.0, "middleware": 0.0}
             try:
                 for task in tasks.iterdir():
-                    fields = (task / "stat").read_text().rsplit(")", 1)[1].split()
+                    fields = proc_stat(task / "stat")
                     if fields[0] == "Z":    # exited, not yet reaped: the last sample stays
                         return
                     part = "main" if task.name == str(self.proc.pid) else "middleware"

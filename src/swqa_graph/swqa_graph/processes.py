@@ -14,7 +14,7 @@ from pathlib import Path
 from swqa_graph.domains import domain_lease  # noqa: F401  (re-exported for the tools)
 
 __all__ = ["domain_lease", "ros_env", "executable", "resolve_executable", "NodeProcess",
-           "stop_together", "clean_shared_memory"]
+           "stop_together", "clean_shared_memory", "proc_stat", "process_age"]
 
 
 def ros_env(domain, base=None):
@@ -28,6 +28,21 @@ def ros_env(domain, base=None):
         env.setdefault("FASTRTPS_DEFAULT_PROFILES_FILE", profile)
     env["PYTHONUNBUFFERED"] = "1"
     return env
+
+
+def proc_stat(path="/proc/self/stat"):
+    """The fields of a /proc ``stat`` file after the command name, as strings: [0] the
+    state, [11] utime and [12] stime [clock ticks], [19] starttime [clock ticks since
+    boot] (proc(5)'s fields 3, 14, 15 and 22)."""
+    with open(path) as stat:
+        return stat.read().rsplit(")", 1)[1].split()
+
+
+def process_age():
+    """Seconds since this process was started (its exec; 10 ms resolution): what a node's
+    start-up cost, interpreter and imports included."""
+    started = int(proc_stat()[19]) / os.sysconf("SC_CLK_TCK")
+    return time.clock_gettime(time.CLOCK_BOOTTIME) - started
 
 
 def project_dds_profile():

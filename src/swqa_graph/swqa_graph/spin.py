@@ -9,7 +9,6 @@ import os
 import signal
 import sys
 import threading
-import time
 
 import rclpy
 from rclpy.duration import Duration
@@ -22,17 +21,9 @@ from swqa_graph.exit_codes import ExitCode
 from swqa_graph.processes import project_dds_profile
 
 __all__ = ["run_node", "spin_until_finished", "stop_requested", "main_wrapper", "exit_now",
-           "use_project_dds_profile", "process_age"]
+           "use_project_dds_profile"]
 
 FLUSH_TIMEOUT = 2.0   # [s] longest wait for the readers' acknowledgements at the end
-
-
-def process_age():
-    """Seconds since this process was started (its exec, from /proc; 10 ms resolution):
-    what a node's start-up cost, interpreter and imports included."""
-    with open("/proc/self/stat") as stat:
-        started = int(stat.read().rsplit(")", 1)[1].split()[19])    # field 22, starttime
-    return time.clock_gettime(time.CLOCK_BOOTTIME) - started / os.sysconf("SC_CLK_TCK")
 
 
 def use_project_dds_profile():

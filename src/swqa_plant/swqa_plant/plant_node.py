@@ -33,8 +33,9 @@ from swqa_graph.conversions import (clock_cdr, decode_command, measured_state_cd
                                     plant_state_cdr)
 from swqa_graph.exit_codes import ExitCode
 from swqa_graph.parameters import declare, declare_scenario, reject_undeclared
+from swqa_graph.processes import process_age
 from swqa_graph.scenario_topic import announce_scenario
-from swqa_graph.spin import main_wrapper, process_age, stop_requested
+from swqa_graph.spin import main_wrapper, stop_requested
 from swqa_plant.arbiter import FAILSAFES, MODES, CommandArbiter, Publisher, StartGate
 
 _GATE_POLL = 0.01          # [s] how often the start gate looks at the graph
