@@ -2,7 +2,6 @@
 sensors and seeds. Hand values are computed here from the printed formulas, not with the
 functions under test."""
 
-import hashlib
 import math
 import re
 from pathlib import Path
@@ -335,23 +334,73 @@ def test_models_act_where_expected(flights):
                               simulate(load_scenario("S2")).record.state)
 
 
-# The state arrays of the paper's scenarios recorded before the plant models existed
-# (sha256 of record.state.tobytes(), float64 (1001, 6), x86-64 glibc, numpy 2.4): the
-# defaults must fly them bit for bit. A different libm may change the last bits.
-STATE_SHA256 = {
-    "S1": "dce6f26746a3e4686bbc8dd4b42af037b5f32b56f3fc5c7131423a14f91809b8",
-    "S2": "5fa6de02b507d9c5fbabc626c9e332c7bdba67868164c9af473510586c8179f5",
-    "S3": "3909a62aa0d10b3b96088e45b4d824053e4034f58fe7e397da226aa336ce2d6f",
-}
+# The true states of the paper's scenarios as revision 5bfd733 (the last before the plant
+# models) flew them: tests/data/make_paper_flights.py regenerates the file.
+PAPER_FLIGHTS = Path(__file__).resolve().parent / "data" / "paper_flights_5bfd733.npz"
+# Tolerance of the comparison: each state column's largest deviation over the flight,
+# relative to the column's largest magnitude. Another CPU or libm changes the last bit of
+# sin, cos, exp, atan2 and hypot, and another LAPACK the last bits of the design: both,
+# emulated below (1 ulp at random on every libm call; the gains and filter matrices
+# perturbed by 4e-16 relative), move these flights by at most 1.4e-14 (measured on S1-S3).
+# A default that changes the flight (CL1 by 1e-9 relative) moves it by 6.7e-11 or more.
+# 1e-12 lies 70 times above the first and 67 times below the second.
+PAPER_FLIGHT_RTOL = 1e-12
+
+
+def deviation_from_paper_flight(name, state):
+    """max over columns of max_t |state - reference| / max_t |reference| (see above)."""
+    reference = np.load(PAPER_FLIGHTS)[name]
+    assert state.shape == reference.shape
+    return float((np.abs(state - reference).max(axis=0) / np.abs(reference).max(axis=0)).max())
 
 
 @pytest.mark.parametrize("name", ["S1", "S2", "S3"])
-def test_defaults_fly_the_paper_plant_bit_for_bit(name):
+def test_defaults_fly_the_paper_plant(name):
     res = simulate(load_scenario(name))
     state = np.ascontiguousarray(res.record.state)
-    assert hashlib.sha256(state.tobytes()).hexdigest() == STATE_SHA256[name]
+    assert deviation_from_paper_flight(name, state) <= PAPER_FLIGHT_RTOL
     assert res.measured.tolist() == state.tolist()      # the controller read the truth
     assert res.record.wind is None and res.record.actual_thrust is None
+
+
+def _one_ulp_off(function, rng):
+    def nudged(*args):
+        value = function(*args)
+        step = rng.integers(-1, 2)
+        return float(np.nextafter(value, math.copysign(math.inf, step))) if step else value
+    return nudged
+
+
+@pytest.mark.parametrize("name", ["S1", "S2", "S3"])
+def test_another_libm_stays_within_the_tolerance(name, monkeypatch):
+    """A libm that rounds differently (each call 1 ulp off at random) and a LAPACK that
+    does (the design's matrices 4e-16 off) keep the flight within PAPER_FLIGHT_RTOL,
+    with room to spare (the tolerance is safe on any x86-64)."""
+    from swqa_core import batch
+    rng = np.random.default_rng(7)
+    for fn in ("sin", "cos", "exp", "atan2", "hypot"):
+        nudged = _one_ulp_off(getattr(math, fn), rng)
+        monkeypatch.setattr(batch.SCALAR, fn, nudged)
+        monkeypatch.setattr(math, fn, nudged)
+    sc = load_scenario(name)
+    design = sc.controller_design()
+    off = lambda a: a * (1.0 + 4e-16 * rng.standard_normal(a.shape))  # noqa: E731
+    object.__setattr__(design.design, "gain", off(design.gain))
+    for key, value in vars(design.bj_filter).items():
+        if isinstance(value, np.ndarray) and value.dtype == float:
+            object.__setattr__(design.bj_filter, key, off(value))
+    state = simulate(sc, design=design).record.state
+    deviation = deviation_from_paper_flight(name, state)
+    assert 0.0 < deviation <= PAPER_FLIGHT_RTOL / 10
+
+
+@pytest.mark.parametrize("name", ["S1", "S2", "S3"])
+def test_a_changed_default_leaves_the_tolerance(name):
+    """The comparison can fail: C_L1 one part in 1e9 off moves the flight beyond it."""
+    sc = load_scenario(name)
+    changed = sc.with_values({"aircraft.aero.CL1": sc.aircraft.aero.CL1 * (1.0 + 1e-9)})
+    state = simulate(changed).record.state
+    assert deviation_from_paper_flight(name, state) > 10 * PAPER_FLIGHT_RTOL
 
 
 def test_seeded_flights_repeat_and_differ_by_seed(flights):

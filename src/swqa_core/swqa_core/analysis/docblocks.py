@@ -3,12 +3,21 @@
 The prose of a document is written by hand; the tables and numbers between the markers
 come from a command, which rewrites them (``update_blocks``), and a test checks that they
 are current (``stale_blocks``).
+
+Current means: the same text, and the same numbers as printed, where a decimal number
+may differ by one unit in its last printed digit. The generated numbers are rounded
+results of floating-point computations, and another CPU or libm changes those in the
+last bits (docs/design.md, "What is exact where"); a value that lies on a rounding
+boundary then prints one digit off (and a value of about 0 may print as -0.000). Integers
+(counts, sizes) must match exactly, and so must every word and unit; runs of spaces
+count as one (a table's padding follows the width of its numbers).
 """
 
 import re
+from decimal import Decimal
 from pathlib import Path
 
-__all__ = ["update_blocks", "stale_blocks", "markdown_table", "print_blocks"]
+__all__ = ["update_blocks", "stale_blocks", "same_printout", "markdown_table", "print_blocks"]
 
 
 def _pattern(name):
@@ -36,13 +45,42 @@ def print_blocks(blocks):
         print("\n".join(lines))
 
 
+# A decimal number as printed: digits with a point, and an optional exponent.
+_DECIMAL = re.compile(r"[-+]?\d+\.\d+(?:[eE][-+]?\d+)?")
+_SPACES = re.compile(r" +")
+
+
+def _last_digit_unit(text):
+    """One unit in the last printed digit of the decimal ``text`` (1.2340 -> 0.0001)."""
+    mantissa, _, exponent = text.lower().partition("e")
+    decimals = len(mantissa.partition(".")[2])
+    return Decimal(1).scaleb(-decimals + (int(exponent) if exponent else 0))
+
+
+def same_printout(documented, generated):
+    """True when two texts are equal but for decimal numbers that differ by at most one
+    unit in the documented number's last printed digit (module docstring)."""
+    if documented == generated:
+        return True
+    doc_parts, gen_parts = (
+        [_SPACES.sub(" ", part) for part in _DECIMAL.split(text)]
+        for text in (documented, generated))
+    if doc_parts != gen_parts:
+        return False            # words, integers, signs or the count of numbers differ
+    for doc, gen in zip(_DECIMAL.findall(documented), _DECIMAL.findall(generated)):
+        if abs(Decimal(doc) - Decimal(gen)) > _last_digit_unit(doc):
+            return False
+    return True
+
+
 def stale_blocks(path, blocks):
-    """Names of the blocks of ``path`` that differ from ``blocks`` (or are missing)."""
+    """Names of the blocks of ``path`` that differ from ``blocks`` (or are missing), as
+    ``same_printout`` compares them."""
     text = Path(path).read_text()
     stale = []
     for name, lines in blocks.items():
         found = _pattern(name).search(text)
-        if not found or found.group(2) != "\n".join(lines) + "\n":
+        if not found or not same_printout(found.group(2), "\n".join(lines) + "\n"):
             stale.append(name)
     return stale
 
