@@ -1,6 +1,7 @@
 """swqa-compare: controllers side by side over scenarios, offline and through the graph.
 
-    swqa-compare [--laws lq px4 ardupilot trim] [--scenarios S1 S2 S2_stall S2_gust S2_real]
+    swqa-compare [--laws lq px4 px4:path ardupilot ardupilot:path trim]
+                 [--scenarios S1 S2 S2_stall S2_gust S2_real]
                  [--graph] [--out DIR] [--update-doc docs/baselines.md]
 
 Flies every law over every scenario offline (swqa_core.analysis.comparison) and writes,
@@ -10,8 +11,8 @@ thrust integral, max F/W, min F, final V and Gamma), ``comparison.json`` and one
 per scenario with the laws overlaid. ``--graph`` flies each pair through the ROS graph
 too (swqa-run's run_scenario, bags in DIR/bags) and reports, per pair, the largest
 difference between the graph's metrics and the offline ones. ``--update-doc`` rewrites
-the generated blocks of docs/baselines.md (the table and the sensitivity of each
-baseline to its autopilot defaults).
+the generated blocks of docs/baselines.md (the table, and each departure of a
+baseline's path preset back to its autopilot's default).
 """
 
 import argparse
@@ -37,7 +38,7 @@ def graph_differences(results, out, say=print):
     from swqa_bringup.runner import run_scenario
     diffs = {}
     for (law, name), (sc, _, offline) in results.items():
-        bag = Path(out) / "bags" / f"{name}_{law}"
+        bag = Path(out) / "bags" / f"{name}_{law.replace(':', '_')}"
         run = run_scenario(sc, bag, say=lambda text: None)
         try:
             graph = transition_metrics(flight_record(read_bag(bag), sc), sc)

@@ -9,7 +9,10 @@ field; its annotation gives the type (``float``, ``int``, ``bool``, ``str``, or
 ``tuple`` for a fixed-length vector of floats). A field whose type is itself a section
 dataclass (declared with ``section``) is a nested section; with ``follows`` a nested
 section takes, key by key, the resolved value of another section as its default (the
-design model of the controller follows the real aircraft unless told otherwise).
+design model of the controller follows the real aircraft unless told otherwise). With
+``presets`` a key's default depends on the ``preset`` key of its own section: the
+preset gives the value of every key of the section that a scenario does not set, a key
+set in a scenario wins (the baselines' ``stock`` and ``path`` parameter sets).
 
 Everything else is derived from these declarations: ``keys`` (the flat ``section.key``
 view that ROS parameters use), ``coerce`` (type and range checks whose errors name the
@@ -31,7 +34,10 @@ from dataclasses import dataclass, field
 from .errors import ParameterError
 
 __all__ = ["Key", "ConstraintError", "param", "section", "keys", "key_map", "coerce",
-           "build", "flatten", "suggest", "describe"]
+           "build", "flatten", "suggest", "describe", "preset_value", "PRESET_FIELD",
+           "from_default"]
+
+PRESET_FIELD = "preset"   # the field of a section that selects its keys' preset defaults
 
 _KINDS = {float: "float", int: "int", bool: "bool", str: "str", tuple: "vector"}
 
@@ -61,6 +67,8 @@ class Key:
     lt: typing.Optional[float] = None
     finite: bool = True       # False: +-inf allowed (meaning "no limit")
     follows: typing.Optional[str] = None    # flat key whose resolved value is the default
+    presets: tuple = ()       # ((preset, value), ...): the default under that preset
+    preset_key: typing.Optional[str] = None  # flat key of the preset that selects it
 
     def range_text(self):
         parts = []
@@ -75,11 +83,18 @@ class Key:
 
 
 def param(default, unit, doc, *, choices=(), length=None, ge=None, gt=None, le=None,
-          lt=None, finite=True, follows=None):
-    """A scenario key as a dataclass field (see the module docstring); ``follows``: the
-    flat name of the key whose resolved value is this one's default."""
+          lt=None, finite=True, follows=None, presets=None):
+    """A scenario key as a dataclass field (see the module docstring).
+
+    ``follows``: the flat name of the key whose resolved value is this one's default.
+    ``presets``: {preset: value}, the key's default when the ``preset`` key of its
+    section names that preset (``default`` under any other).
+    """
+    if follows is not None and presets:
+        raise TypeError("a key either follows another or has presets, not both")
     spec = dict(unit=unit, doc=doc, choices=tuple(choices), length=length, ge=ge, gt=gt,
-                le=le, lt=lt, finite=finite, follows=follows)
+                le=le, lt=lt, finite=finite, follows=follows,
+                presets=tuple((presets or {}).items()))
     return field(default=default, metadata={"swqa": spec})
 
 
@@ -97,9 +112,18 @@ def _fields(cls):
                  if not f.metadata.get("swqa_internal"))
 
 
+def _preset_choices(cls):
+    """The choices of ``cls``'s ``preset`` field, or None when it has none."""
+    for f, _ in _fields(cls):
+        if f.name == PRESET_FIELD and "swqa" in f.metadata:
+            return f.metadata["swqa"]["choices"]
+    return None
+
+
 def keys(cls, prefix="", follows=None):
     """Every leaf Key of section dataclass ``cls``, depth first, in declaration order."""
     out = []
+    choices = _preset_choices(cls)
     for f, hint in _fields(cls):
         name = prefix + f.name
         if "swqa_section" in f.metadata:
@@ -113,8 +137,28 @@ def keys(cls, prefix="", follows=None):
         spec = dict(spec)
         if follows is not None:
             spec["follows"] = follows + f.name
+        if spec["presets"]:
+            unknown = [p for p, _ in spec["presets"] if p not in (choices or ())]
+            if unknown:
+                raise TypeError(f"{cls.__name__}.{f.name}: presets {unknown} are not choices of "
+                                f"{cls.__name__}.{PRESET_FIELD}")
+            spec["preset_key"] = prefix + PRESET_FIELD
         out.append(Key(name=name, kind=_KINDS[origin], default=f.default, **spec))
     return out
+
+
+def preset_value(key, preset):
+    """(value, source) of ``key`` not set by a scenario whose preset is ``preset``: the
+    preset's value (source ``preset <name>``) or the key's default (source ``default``)."""
+    for name, value in key.presets:
+        if name == preset:
+            return coerce(key, value, f"preset {name}"), f"preset {name}"
+    return key.default, "default"
+
+
+def from_default(source):
+    """True for a value no scenario set: a default or a preset's value."""
+    return source == "default" or source.startswith("preset ")
 
 
 def key_map(cls):
@@ -216,4 +260,9 @@ def describe(key):
     unit = f"[{key.unit}] " if key.unit else ""
     extra = key.range_text()
     follows = f"; default: {key.follows}" if key.follows else ""
-    return f"{unit}{key.doc}" + (f"; {extra}" if extra else "") + follows
+    presets = "".join(f"; preset {name}: {_text(value)}" for name, value in key.presets)
+    return f"{unit}{key.doc}" + (f"; {extra}" if extra else "") + follows + presets
+
+
+def _text(value):
+    return f"{value:g}" if isinstance(value, float) and not isinstance(value, bool) else str(value)

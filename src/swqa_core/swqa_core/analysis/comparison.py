@@ -1,16 +1,19 @@
 """Controllers side by side: the same scenarios flown by each law, judged by the
 controller-neutral metrics (analysis.transition), as tables and overlaid figures.
 
-``compare(laws, scenarios)`` flies every pair offline; ``sensitivity()`` flies the
-baselines with one parameter back to the autopilot's default. Both feed the generated
-blocks of docs/baselines.md (``blocks``), which swqa-compare rewrites and a test checks.
+``compare(laws, scenarios)`` flies every pair offline; a law is a ``controller.law`` or a
+baseline with a preset (``px4:path``, control.factory.variant_values). ``sensitivity()``
+flies each baseline's path preset with one of its departures back to the autopilot's
+default. Both feed the generated blocks of docs/baselines.md (``blocks``), which
+swqa-compare rewrites and a test checks.
 """
 
 import math
 
 import numpy as np
 
-from ..scenario import load_scenario
+from ..control.factory import BASELINES, variant_values
+from ..scenario import load_scenario, scenario_keys
 from ..sim.simulate import simulate
 from .docblocks import markdown_table
 from .transition import transition_metrics
@@ -18,24 +21,14 @@ from .transition import transition_metrics
 __all__ = ["LAWS", "SCENARIOS", "SENSITIVITY", "fly", "compare", "sensitivity", "blocks",
            "figures"]
 
-LAWS = ("lq", "px4", "ardupilot", "trim")
+LAWS = ("lq", "px4", "px4:path", "ardupilot", "ardupilot:path", "trim")
 SCENARIOS = ("S1", "S2", "S2_stall", "S2_gust", "S2_real")
 
-# One baseline parameter back to the autopilot's default, or to another telling value
-# (law, key under controller.<law>., value): docs/baselines.md says why each departs.
-SENSITIVITY = (
-    ("px4", "VT_F_TRANS_DUR", 5.0), ("px4", "MPC_Z_VEL_MAX_UP", 3.0),
-    ("px4", "FW_T_HRATE_FF", 0.3), ("px4", "FW_T_SPDWEIGHT", 1.0),
-    ("px4", "FW_T_PTCH_DAMP", 0.1), ("px4", "FW_P_TC", 0.4), ("px4", "FW_PSP_OFF", 0.0),
-    ("px4", "FW_PR_I", 0.5), ("px4", "transition_start", 0.0),
-    ("ardupilot", "transition_start", 0.5), ("ardupilot", "transition_start", 1.0),
-    ("ardupilot", "transition_start", 2.0), ("ardupilot", "Q_TAILSIT_ANGLE", 60.0),
-    ("ardupilot", "Q_TAILSIT_RAT_FW", 30.0), ("ardupilot", "Q_TAILSIT_RAT_FW", 90.0),
-    ("ardupilot", "TECS_PITCH_MAX", 15.0), ("ardupilot", "TECS_PITCH_MAX", 30.0),
-    ("ardupilot", "Q_WP_SPEED_UP", 2.5), ("ardupilot", "TECS_SPDWEIGHT", 1.0),
-    ("ardupilot", "TECS_CLMB_MAX", 5.0), ("ardupilot", "TECS_PTCH_DAMP", 0.3),
-    ("ardupilot", "PTCH2SRV_TCONST", 0.5),
-)
+# Every departure of a baseline's path preset, back to the autopilot's default:
+# (law, key under controller.<law>., stock value). docs/baselines.md says why each departs.
+SENSITIVITY = tuple((name.split(".")[1], name.split(".")[2], key.default)
+                    for name, key in scenario_keys().items()
+                    if key.presets and name.split(".")[1] in BASELINES)
 
 _COLUMNS = (("no_fall", "no fall", None), ("altitude_lost", "alt. lost [m]", "{:.3f}"),
             ("alpha_abs_max_deg", "max abs alpha [deg]", "{:.1f}"),
@@ -49,10 +42,11 @@ _COLUMNS = (("no_fall", "no fall", None), ("altitude_lost", "alt. lost [m]", "{:
 
 
 def fly(law, scenario, overrides=None):
-    """(Scenario, SimulationResult, transition metrics) of ``law`` flying ``scenario``
-    (a name, a path or a resolved Scenario) offline."""
+    """(Scenario, SimulationResult, transition metrics) of ``law`` (a label of
+    ``variant_values``) flying ``scenario`` (a name, a path or a resolved Scenario)
+    offline."""
     base = scenario if hasattr(scenario, "flat") else load_scenario(scenario)
-    sc = base.with_values({"controller.law": law, **(overrides or {})})
+    sc = base.with_values({**variant_values(law), **(overrides or {})})
     result = simulate(sc, design=None)
     return sc, result, transition_metrics(result.record, sc)
 
@@ -63,8 +57,10 @@ def compare(laws=LAWS, scenarios=SCENARIOS):
 
 
 def sensitivity(scenarios=("S1", "S2"), cases=SENSITIVITY):
-    """{(law, key, value, scenario name): metrics} of each one-parameter change."""
-    return {(law, key, value, name): fly(law, name, {f"controller.{law}.{key}": value})[2]
+    """{(law, key, value, scenario name): metrics} of each one-parameter change of the
+    law's path preset."""
+    return {(law, key, value, name): fly(f"{law}:path", name,
+                                         {f"controller.{law}.{key}": value})[2]
             for law, key, value in cases for name in scenarios}
 
 
@@ -84,7 +80,7 @@ def table(results):
 
 def sensitivity_table(results):
     """One row per change: the no-fall verdict and its margins (altitude against the
-    path, sink rate) and the final speed, in each scenario."""
+    path, sink rate), the final speed and flight-path angle, in each scenario."""
     cases = sorted({(law, key, value) for law, key, value, _ in results},
                    key=lambda c: (SENSITIVITY.index(c) if c in SENSITIVITY else 99))
     names = sorted({name for *_, name in results})
@@ -96,9 +92,10 @@ def sensitivity_table(results):
             cells.append(f"{_cell('no_fall', m['no_fall'], None)}: altitude "
                          f"{m['no_fall_altitude_margin']:+.2f} m, sink "
                          f"{m['no_fall_climb_rate_margin']:+.2f} m/s, final V "
-                         f"{m['final_speed']:.1f} m/s")
-        rows.append([law, f"`{key}` = {value:g}"] + cells)
-    return markdown_table(["law", "change"] + names, rows)
+                         f"{m['final_speed']:.1f} m/s, Gamma {m['final_gamma_deg']:+.1f} deg")
+        text = f"{value:g}" if isinstance(value, float) else str(value)
+        rows.append([f"{law}:path", f"`{key}` = {text}"] + cells)
+    return markdown_table(["preset", "back to stock"] + names, rows)
 
 
 def blocks(results, sens):

@@ -26,7 +26,11 @@ __all__ = ["main", "keys_markdown", "ros_params_yaml"]
 def _default_text(key):
     if key.follows:
         return f"= {key.follows}"
-    value = key.default
+    return _value_text(key.default) + "".join(f"; {name}: {_value_text(value)}"
+                                              for name, value in key.presets)
+
+
+def _value_text(value):
     if isinstance(value, tuple):
         return "[" + ", ".join(f"{v:g}" for v in value) + "]"
     if isinstance(value, float):

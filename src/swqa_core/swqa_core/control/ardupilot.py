@@ -1,50 +1,72 @@
-"""ArduPilot-style tail-sitter forward transition: a stand-in of ArduPlane's logic, not its
-code.
+"""ArduPlane's tail-sitter forward transition, as ArduPlane 4.6 flies a quad tail-sitter:
+a stand-in of ArduPilot's logic on the SWQA's longitudinal plane, not its code.
 
-It mirrors ArduPlane's tailsitter.cpp (``Tailsitter_Transition::update``,
-``Tailsitter::transition_fw_complete``, ``set_FW_roll_pitch``):
+Sources (docs/baselines.md has the table): ArduPilot master of 2024-08-27 (ArduPlane
+V4.6.0-dev, commit 51fe703 of the mirror qwdr123/4.3.8): ArduPlane/tailsitter.cpp,
+libraries/AC_AttitudeControl, libraries/AP_TECS, ArduPlane/Parameters.cpp and config.h.
+A copter-style quad tail-sitter (Q_TAILSIT_MOTMX set, not Q_FRAME_CLASS 10) keeps the
+quadplane defaults: defaults_table_tailsitter (tailsitter.cpp:174-193) applies to dual and
+single-motor tail-sitters only, so Q_TRANSITION_MS stays 5000 and Q_A_ANGLE_BOOST 1.
 
-hover (t < controller.ardupilot.transition_start)
-    Theta_sp = 90 deg; thrust from the VTOL altitude loop (Q_P_POSZ_P, Q_P_VELZ_P, with
-    the setpoint's climb rate and acceleration fed forward); pitch moment from the VTOL
-    attitude and rate loops (Q_A_ANG_PIT_P, Q_A_RAT_PIT_*).
-transition (TRANSITION_ANGLE_WAIT_FW)
-    The pitch setpoint tilts at the fixed rate Q_TAILSIT_RAT_FW from hover (ArduPilot's
-    ``nav_pitch_cd = initial - RAT_FW dt``, limited to 85 deg of tilt), its rate fed
-    forward to the rate loop (ATC_RATE_FF_ENAB); the throttle is held at the larger of
-    the hover throttle and the throttle at the start of the transition ("set throttle at
-    either hover throttle or current throttle, whichever is higher, through the
-    transition"). Fixed-wing flight starts when the tilt from vertical passes
-    Q_TAILSIT_ANGLE, or on the timeout (Q_TAILSIT_ANGLE + initial tilt) / RAT_FW x 1.5,
-    which ArduPilot treats as complete too: this law never aborts.
+hover (a Q mode, before ``transition_start``)
+    The VTOL altitude loop (Q_P_POSZ_P, Q_P_VELZ_P; the hover throttle learnt,
+    Q_M_HOVER_LEARN, i.e. the weight) holds the altitude where the flight began, the
+    throttle with angle boost; attitude through ArduPilot's shaped target
+    (``ShapedAttitude``: Q_A_INPUT_TC, Q_A_ACCEL_P_MAX, Q_A_ANG_PIT_P, rate feed-forward).
+transition (TRANSITION_ANGLE_WAIT_FW, tailsitter.cpp:833-858)
+    The pitch command tilts from the attitude target's pitch at the start at
+    Q_TAILSIT_RAT_FW, at most 85 deg: nav_pitch = initial - RAT_FW dt. When RAT_FW was
+    never set, Tailsitter::setup derives it (tailsitter.cpp:211-214): Q_TAILSIT_ANGLE /
+    (Q_TRANSITION_MS / 2000) = 45 / 2.5 = 18 deg/s. Throttle: max(hover throttle,
+    throttle in) "through the transition", set with angle boost: divided by cos(tilt)
+    (``angle_boost``, AC_AttitudeControl_Multi.cpp:350-391). Fixed-wing flight when
+    |pitch from the vertical| > Q_TAILSIT_ANGLE, or after the timeout
+    (Q_TAILSIT_ANGLE + initial pitch) / RAT_FW x 1.5 s (``transition_fw_complete``,
+    tailsitter.cpp:513-533), which counts as complete too: this law never aborts.
+    The fixed-wing mode runs from the command on: AP_TECS (control/fixed_wing.py
+    ``ApTecs``) in its VTOL stage, its throttle through THR_SLEWRATE (servos.cpp:25-59).
 fixed_wing (TRANSITION_DONE)
-    Thrust and pitch setpoint from the shared energy hold (control/fixed_wing.py, TECS_*
-    parameters); the pitch setpoint may not fall faster than Q_TAILSIT_RAT_FW from the
-    pitch at the switch until that limit passes 0 or the demand rises above it (ArduPilot's
-    ``fw_limit``); the moment from the fixed-wing loops (PTCH2SRV_TCONST, PTCH_RATE_*).
+    AP_TECS in its normal stage to the path's final altitude (a waypoint at the
+    take-off's end) at AIRSPEED_CRUISE; the pitch demand may not fall faster than RAT_FW
+    from the pitch at the switch until that limit passes 0 or the demand rises above it
+    (``set_FW_roll_pitch``, tailsitter.cpp:933-949); + PTCH_TRIM_DEG, rate = error /
+    PTCH2SRV_TCONST, the fixed-wing rate loop. Thrust: the slewed TECS throttle.
 
-Setpoints: altitude -Z-bar(t) of the reference path with its climb rate fed forward
-(ArduPilot's TECS feeds the demand's rate forward: TECS height-rate feedforward 1), the
-airspeed per ``controller.airspeed_target``. Gains in SI (N m), tuned for the 1.6 kg SWQA
-(docs/baselines.md). Not modelled: Q_ASSIST, the VTOL acceleration loop (Q_P_ACCZ_*: it
-needs a measured acceleration; the learnt hover throttle, the weight, stands in), the
-TECS height-demand filter (TECS_HDEM_TCONST) and underspeed logic, gain scaling.
+``controller.ardupilot.setpoints: path`` (preset ``path``) replaces the setpoints by the
+reference path's: altitude -Z-bar(t) with its climb rate and vertical acceleration fed
+forward in the hover, and the path's altitude and climb rate as TECS's height demand (in
+place of its demand filters) with the airspeed of ``controller.airspeed_target``. Thrust
+in N (normalized throttle x ``controller.thrust_full``), moments in N m; the rate loops
+sized from I_y (docs/baselines.md). Not modelled: Q_ASSIST (off by default), the VTOL
+acceleration loop Q_P_ACCZ_* (it needs a measured acceleration: thrust = hover
+(1 + a / g) instead), the altitude slope between waypoints, TECS's 10 Hz update (it runs
+at the control rate here), gain scaling.
 """
 
 import math
 from dataclasses import dataclass
 
 from ..schema import param
-from .base import Command, Controller, airspeed
-from .fixed_wing import EnergyHold, EnergyHoldGains, airspeed_setpoint
-from .loops import (DEG, HOVER_PITCH, BaselineDetails, PitchControl, PitchGains,
-                    VerticalControl, VerticalGains)
+from .base import Command, PhasedLaw, airspeed
+from .fixed_wing import AIRSPEED_TARGETS, ApTecs, ApTecsParams, airspeed_setpoint
+from .loops import (DEG, HOVER_PITCH, BaselineDetails, PitchControl, PitchGains, RateGains,
+                    ShapedAttitude, ShapingGains, SpeedRate, VerticalControl, VerticalGains,
+                    angle_boost, clamp, slew)
 
 __all__ = ["ArduPilotConfig", "ArduPilotTailsitterTransition", "AP_MAX_TILT",
-           "AP_TIMEOUT_FACTOR"]
+           "AP_TIMEOUT_FACTOR", "PRESETS", "SETPOINTS"]
 
+PRESETS = ("stock", "path")
+SETPOINTS = ("autopilot", "path")
 AP_MAX_TILT = 85.0 * DEG        # [rad] nav_pitch_cd is constrained to +-8500 cdeg
-AP_TIMEOUT_FACTOR = 1.5         # transition_fw_complete: (angle + initial) / rate x 1.5
+AP_TIMEOUT_FACTOR = 1.5         # transition_fw_complete: (angle + initial) / rate x 1500 ms
+AP_SPEED_RATE_TC = 0.1          # [s] low-pass of the measured airspeed rate (control.loops.SpeedRate)
+
+
+def _p(default, unit, doc, path=None, **limits):
+    """A key of the section: ArduPilot's default, and the ``path`` preset's value if it
+    departs."""
+    return param(default, unit, doc, presets=None if path is None else {"path": path}, **limits)
 
 
 def _rate_limit(value_deg_s):
@@ -54,170 +76,237 @@ def _rate_limit(value_deg_s):
 
 @dataclass(frozen=True)
 class ArduPilotConfig:
-    """``controller.ardupilot``: ArduPilot parameter names (SI where ArduPilot uses cm,
-    centidegrees or normalized outputs; docs/baselines.md)."""
+    """``controller.ardupilot``: ArduPilot parameter names and defaults (ArduPlane 4.6);
+    SI where ArduPilot uses cm, centidegrees or normalized outputs (docs/baselines.md).
+    The ``preset`` gives every key a scenario leaves out."""
 
-    transition_start: float = param(1.5, "s", "time the front transition is commanded; "
-                                    "hover before (ours, not an autopilot parameter)", ge=0.0)
-    Q_TAILSIT_RAT_FW: float = param(50.0, "deg/s", "pitch-down rate of the forward "
-                                    "transition (ArduPilot default 50)", gt=0.0)
-    Q_TAILSIT_ANGLE: float = param(45.0, "deg", "tilt from vertical that completes the "
-                                   "forward transition (ArduPilot default 45)", gt=0.0, lt=90.0)
-    Q_P_POSZ_P: float = param(1.0, "1/s", "VTOL altitude error -> climb rate (ArduPilot "
-                              "default 1)", ge=0.0)
-    Q_P_VELZ_P: float = param(5.0, "1/s", "VTOL climb-rate error -> acceleration (ArduPilot "
-                              "default 5)", ge=0.0)
-    Q_WP_SPEED_UP: float = param(6.0, "m/s", "highest VTOL climb-rate setpoint (ArduPilot: "
-                                 "250 cm/s; the path climbs at up to 5.7)", gt=0.0)
-    Q_WP_SPEED_DN: float = param(1.5, "m/s", "highest VTOL sink-rate setpoint (ArduPilot: "
-                                 "150 cm/s)", gt=0.0)
-    thrust_min: float = param(0.0, "N", "lowest VTOL thrust (ArduPilot: Q_M_SPIN_MIN, a "
-                              "throttle share)", ge=0.0)
-    thrust_max: float = param(31.4, "N", "highest VTOL thrust (2 x the weight)", gt=0.0)
-    Q_A_ANG_PIT_P: float = param(4.5, "1/s", "VTOL pitch error -> rate setpoint (ArduPilot "
-                                 "default 4.5)", ge=0.0)
-    Q_A_RATE_P_MAX: float = param(0.0, "deg/s", "largest VTOL pitch-rate setpoint; 0: none "
-                                  "(ArduPilot default 0)", ge=0.0)
-    Q_A_RATE_FF_ENAB: bool = param(True, "", "feed the attitude target's rate forward to "
-                                   "the rate loop (ArduPilot ATC_RATE_FF_ENAB, default on)")
-    Q_A_RAT_PIT_P: float = param(1.2, "N m s/rad", "VTOL pitch-rate error -> moment (I_y x "
-                                 "25 rad/s)", ge=0.0)
-    Q_A_RAT_PIT_I: float = param(1.2, "N m/rad", "integral of the VTOL rate error -> moment",
-                                 ge=0.0)
-    Q_A_RAT_PIT_D: float = param(0.002, "N m s^2/rad", "VTOL pitch acceleration -> moment",
-                                 ge=0.0)
-    Q_A_RAT_PIT_IMAX: float = param(0.5, "N m", "limit of the VTOL rate integrator", gt=0.0)
-    PTCH2SRV_TCONST: float = param(0.4, "s", "fixed-wing attitude time constant: rate "
-                                   "setpoint = error / TCONST (ArduPilot default 0.5)", gt=0.0)
-    PTCH2SRV_RMAX_UP: float = param(0.0, "deg/s", "largest nose-up fixed-wing rate; 0: none "
-                                    "(ArduPilot default 0)", ge=0.0)
-    PTCH2SRV_RMAX_DN: float = param(0.0, "deg/s", "largest nose-down fixed-wing rate; 0: none "
-                                    "(ArduPilot default 0)", ge=0.0)
-    PTCH_RATE_P: float = param(0.72, "N m s/rad", "fixed-wing pitch-rate error -> moment "
-                               "(I_y x 15 rad/s)", ge=0.0)
-    PTCH_RATE_I: float = param(2.0, "N m/rad", "integral of the fixed-wing rate error -> "
-                               "moment", ge=0.0)
-    PTCH_RATE_D: float = param(0.0, "N m s^2/rad", "fixed-wing pitch acceleration -> moment",
-                               ge=0.0)
-    PTCH_RATE_FF: float = param(0.0, "N m s/rad", "fixed-wing rate setpoint -> moment",
+    preset: str = param("stock", "", "parameter set: stock (ArduPlane 4.6's defaults and its "
+                        "own setpoints) or path (tuned to follow the reference path; "
+                        "docs/baselines.md lists each departure)", choices=PRESETS)
+    setpoints: str = _p("autopilot", "", "setpoints: autopilot (ArduPilot's: open-loop "
+                        "transition, then TECS to the path's final altitude) or path (the "
+                        "reference path's; ours)", "path", choices=SETPOINTS)
+    transition_start: float = _p(0.0, "s", "time the front transition is commanded; hover "
+                                 "before (ours, not an autopilot parameter)", 1.25, ge=0.0)
+    Q_TAILSIT_RAT_FW: float = _p(0.0, "deg/s", "pitch-down rate of the forward transition; 0: "
+                                 "never set, derived as Q_TAILSIT_ANGLE / (Q_TRANSITION_MS / "
+                                 "2000) (ArduPilot's declared default 50 applies only when set)",
+                                 50.0, ge=0.0)
+    Q_TAILSIT_ANGLE: float = _p(45.0, "deg", "tilt from vertical that completes the forward "
+                                "transition (ArduPilot default 45)", 60.0, gt=0.0, lt=90.0)
+    Q_TRANSITION_MS: float = _p(5000.0, "ms", "transition time; derives Q_TAILSIT_RAT_FW when "
+                                "that is not set (ArduPilot default 5000)", gt=0.0)
+    Q_A_ANGLE_BOOST: bool = _p(True, "", "angle boost: the VTOL throttle divided by cos(tilt) "
+                               "(ArduPilot default on)")
+    Q_A_INPUT_TC: float = _p(0.2, "s", "attitude input shaping time constant (ArduPlane "
+                             "default 0.2)", ge=0.0)
+    Q_A_ACCEL_P_MAX: float = _p(1100.0, "deg/s^2", "largest pitch acceleration of the shaped "
+                                "attitude target; 0: none (ArduPilot default 110000 cdeg/s^2)",
                                 ge=0.0)
-    PTCH_RATE_IMAX: float = param(0.5, "N m", "limit of the fixed-wing rate integrator",
-                                  gt=0.0)
-    TECS_TIME_CONST: float = param(5.0, "s", "TECS time constant of altitude and airspeed "
-                                   "(ArduPilot default 5)", gt=0.0)
-    TECS_THR_DAMP: float = param(0.5, "-", "TECS total-energy-rate error -> thrust "
-                                 "(ArduPilot default 0.5)", ge=0.0)
-    TECS_INTEG_GAIN: float = param(0.3, "1/s", "TECS integrator gain, thrust and pitch "
-                                   "(ArduPilot default 0.3)", ge=0.0)
-    TECS_PTCH_DAMP: float = param(1.0, "-", "TECS energy-balance-rate error -> pitch "
-                                  "(ArduPilot default 0.3)", ge=0.0)
-    TECS_SPDWEIGHT: float = param(0.0, "-", "TECS speed weight: 0 pitch holds altitude "
-                                  "(ArduPilot default 1)", ge=0.0, le=2.0)
-    TECS_CLMB_MAX: float = param(8.0, "m/s", "TECS highest climb-rate setpoint (ArduPilot "
-                                 "default 5)", gt=0.0)
-    TECS_SINK_MAX: float = param(5.0, "m/s", "TECS highest sink-rate setpoint (ArduPilot "
-                                 "default 5)", gt=0.0)
-    TECS_PITCH_MAX: float = param(45.0, "deg", "highest fixed-wing pitch setpoint (ArduPilot "
-                                  "default 15)")
-    TECS_PITCH_MIN: float = param(-25.0, "deg", "lowest fixed-wing pitch setpoint (ArduPilot "
-                                  "PTCH_LIM_MIN_DEG default -25)")
-    PTCH_TRIM_DEG: float = param(3.0, "deg", "pitch offset added to the fixed-wing pitch "
-                                 "setpoint: level flight at 15 m/s (ArduPilot default 0)")
-    TRIM_THROTTLE: float = param(1.18, "N", "fixed-wing trim thrust: level flight at 15 m/s",
-                                 ge=0.0)
-    THR_MIN: float = param(0.0, "N", "lowest fixed-wing thrust (ArduPilot default 0 %)", ge=0.0)
-    THR_MAX: float = param(31.4, "N", "highest fixed-wing thrust (ArduPilot: 100 %)", gt=0.0)
+    Q_P_POSZ_P: float = _p(1.0, "1/s", "VTOL altitude error -> climb rate (ArduPilot default "
+                           "1)", ge=0.0)
+    Q_P_VELZ_P: float = _p(5.0, "1/s", "VTOL climb-rate error -> acceleration (ArduPilot "
+                           "default 5)", ge=0.0)
+    Q_WP_SPEED_UP: float = _p(2.5, "m/s", "highest VTOL climb-rate setpoint (ArduPilot: 250 "
+                              "cm/s)", 6.0, gt=0.0)
+    Q_WP_SPEED_DN: float = _p(1.5, "m/s", "highest VTOL sink-rate setpoint (ArduPilot: 150 "
+                              "cm/s)", gt=0.0)
+    thrust_min: float = _p(0.0, "N", "lowest VTOL thrust (ArduPilot: Q_M_SPIN_MIN, a throttle "
+                           "share)", ge=0.0)
+    thrust_max: float = _p(31.4, "N", "highest VTOL thrust (full thrust)", gt=0.0)
+    Q_A_ANG_PIT_P: float = _p(4.5, "1/s", "VTOL pitch error -> rate setpoint (ArduPilot "
+                              "default 4.5)", ge=0.0)
+    Q_A_RATE_P_MAX: float = _p(0.0, "deg/s", "largest VTOL pitch-rate setpoint; 0: none "
+                               "(ArduPilot default 0)", ge=0.0)
+    Q_A_RATE_FF_ENAB: bool = _p(True, "", "shape the attitude target and feed its rate "
+                                "forward (ArduPilot ATC_RATE_FF_ENAB, default on)")
+    Q_A_RAT_PIT_P: float = _p(1.2, "N m s/rad", "VTOL pitch-rate error -> moment (I_y x 25 "
+                              "rad/s)", ge=0.0)
+    Q_A_RAT_PIT_I: float = _p(1.2, "N m/rad", "integral of the VTOL rate error -> moment",
+                              ge=0.0)
+    Q_A_RAT_PIT_D: float = _p(0.002, "N m s^2/rad", "VTOL pitch acceleration -> moment",
+                              ge=0.0)
+    Q_A_RAT_PIT_IMAX: float = _p(0.5, "N m", "limit of the VTOL rate integrator", gt=0.0)
+    PTCH2SRV_TCONST: float = _p(0.5, "s", "fixed-wing attitude time constant: rate setpoint = "
+                                "error / TCONST (ArduPilot default 0.5)", gt=0.0)
+    PTCH2SRV_RMAX_UP: float = _p(0.0, "deg/s", "largest nose-up fixed-wing rate; 0: none "
+                                 "(ArduPilot default 0)", ge=0.0)
+    PTCH2SRV_RMAX_DN: float = _p(0.0, "deg/s", "largest nose-down fixed-wing rate; 0: none "
+                                 "(ArduPilot default 0)", ge=0.0)
+    PTCH_RATE_P: float = _p(0.72, "N m s/rad", "fixed-wing pitch-rate error -> moment (I_y x "
+                            "15 rad/s)", ge=0.0)
+    PTCH_RATE_I: float = _p(2.0, "N m/rad", "integral of the fixed-wing rate error -> moment",
+                            ge=0.0)
+    PTCH_RATE_D: float = _p(0.0, "N m s^2/rad", "fixed-wing pitch acceleration -> moment",
+                            ge=0.0)
+    PTCH_RATE_FF: float = _p(0.0, "N m s/rad", "fixed-wing rate setpoint -> moment", ge=0.0)
+    PTCH_RATE_IMAX: float = _p(0.5, "N m", "limit of the fixed-wing rate integrator", gt=0.0)
+    AIRSPEED_CRUISE: float = _p(15.0, "m/s", "cruise airspeed, TECS's demand (ArduPlane ships "
+                                "12 for its default airframe; the SWQA's cruise, the path's VN)",
+                                gt=0.0)
+    AIRSPEED_MIN: float = _p(9.0, "m/s", "lowest airspeed demand (ArduPlane default 9)",
+                             gt=0.0)
+    AIRSPEED_MAX: float = _p(22.0, "m/s", "highest airspeed demand (ArduPlane default 22)",
+                             gt=0.0)
+    TECS_TIME_CONST: float = _p(5.0, "s", "TECS time constant (ArduPilot default 5)", gt=0.0)
+    TECS_THR_DAMP: float = _p(0.5, "-", "TECS throttle damping (ArduPilot default 0.5)",
+                              ge=0.0)
+    TECS_INTEG_GAIN: float = _p(0.3, "1/s", "TECS integrator gain, throttle and pitch "
+                                "(ArduPilot default 0.3)", ge=0.0)
+    TECS_PTCH_DAMP: float = _p(0.3, "-", "TECS pitch damping (ArduPilot default 0.3)",
+                               ge=0.0)
+    TECS_SPDWEIGHT: float = _p(1.0, "-", "TECS speed weight: 0 pitch holds altitude "
+                               "(ArduPilot default 1)", ge=0.0, le=2.0)
+    TECS_CLMB_MAX: float = _p(5.0, "m/s", "TECS climb-rate limit, and the climb rate at full "
+                              "throttle (ArduPilot default 5)", gt=0.0)
+    TECS_SINK_MIN: float = _p(2.0, "m/s", "TECS sink rate at the lowest throttle (ArduPilot "
+                              "default 2)", gt=0.0)
+    TECS_SINK_MAX: float = _p(5.0, "m/s", "TECS sink-rate limit (ArduPilot default 5)", gt=0.0)
+    TECS_VERT_ACC: float = _p(7.0, "m/s^2", "TECS vertical acceleration limit (ArduPilot "
+                              "default 7)", gt=0.0)
+    TECS_SPD_OMEGA: float = _p(2.0, "rad/s", "TECS airspeed complementary filter (ArduPilot "
+                               "default 2)", gt=0.0)
+    TECS_HDEM_TCONST: float = _p(3.0, "s", "TECS height-demand filter time constant "
+                                 "(ArduPilot default 3)", gt=0.0)
+    TECS_PITCH_MAX: float = _p(15.0, "deg", "highest TECS pitch demand; 0: PTCH_LIM_MAX_DEG "
+                               "(ArduPilot default 15)", 45.0)
+    TECS_PITCH_MIN: float = _p(0.0, "deg", "lowest TECS pitch demand; 0 or above: "
+                               "PTCH_LIM_MIN_DEG (ArduPilot default 0)")
+    PTCH_LIM_MAX_DEG: float = _p(20.0, "deg", "highest fixed-wing pitch demand (ArduPlane "
+                                 "default 20)", 45.0)
+    PTCH_LIM_MIN_DEG: float = _p(-25.0, "deg", "lowest fixed-wing pitch demand (ArduPlane "
+                                 "default -25)")
+    PTCH_TRIM_DEG: float = _p(0.0, "deg", "pitch offset added to the fixed-wing pitch demand "
+                              "(ArduPilot default 0)")
+    TRIM_THROTTLE: float = _p(1.18, "N", "cruise thrust: level flight at AIRSPEED_CRUISE "
+                              "(ArduPlane: 45 % for its airframes)", ge=0.0)
+    THR_MIN: float = _p(0.0, "N", "lowest fixed-wing thrust (ArduPilot default 0 %)", ge=0.0)
+    THR_MAX: float = _p(31.4, "N", "highest fixed-wing thrust (ArduPilot: 100 %)", gt=0.0)
+    THR_SLEWRATE: float = _p(100.0, "%/s", "fixed-wing throttle slew rate, of the full range; "
+                             "0: none (ArduPilot default 100)", ge=0.0)
+
+    def transition_rate(self):
+        """[deg/s] Q_TAILSIT_RAT_FW, or when never set (0) the rate Tailsitter::setup
+        derives: Q_TAILSIT_ANGLE / (Q_TRANSITION_MS / 2000)."""
+        if self.Q_TAILSIT_RAT_FW > 0.0:
+            return self.Q_TAILSIT_RAT_FW
+        return self.Q_TAILSIT_ANGLE / (self.Q_TRANSITION_MS / 2000.0)
 
     def vertical_gains(self):
         return VerticalGains(self.Q_P_POSZ_P, self.Q_P_VELZ_P, 0.0, 0.0, self.Q_WP_SPEED_UP,
                              self.Q_WP_SPEED_DN, self.thrust_min, self.thrust_max)
 
-    def vtol_pitch_gains(self):
-        return PitchGains(self.Q_A_ANG_PIT_P, _rate_limit(self.Q_A_RATE_P_MAX),
-                          self.Q_A_RAT_PIT_P, self.Q_A_RAT_PIT_I, self.Q_A_RAT_PIT_D, 0.0,
-                          self.Q_A_RAT_PIT_IMAX, setpoint_rate_ff=self.Q_A_RATE_FF_ENAB)
+    def shaping_gains(self):
+        return ShapingGains(self.Q_A_INPUT_TC, self.Q_A_ACCEL_P_MAX * DEG, self.Q_A_ANG_PIT_P,
+                            _rate_limit(self.Q_A_RATE_P_MAX), self.Q_A_RATE_FF_ENAB,
+                            RateGains(self.Q_A_RAT_PIT_P, self.Q_A_RAT_PIT_I, self.Q_A_RAT_PIT_D,
+                                      0.0, self.Q_A_RAT_PIT_IMAX))
 
     def fixed_wing_pitch_gains(self):
         return PitchGains(1.0 / self.PTCH2SRV_TCONST, _rate_limit(self.PTCH2SRV_RMAX_UP),
-                          self.PTCH_RATE_P, self.PTCH_RATE_I, self.PTCH_RATE_D,
-                          self.PTCH_RATE_FF, self.PTCH_RATE_IMAX,
+                          RateGains(self.PTCH_RATE_P, self.PTCH_RATE_I, self.PTCH_RATE_D,
+                                    self.PTCH_RATE_FF, self.PTCH_RATE_IMAX),
                           rate_min=-_rate_limit(self.PTCH2SRV_RMAX_DN))
 
-    def energy_gains(self):
-        return EnergyHoldGains(
-            height_tc=self.TECS_TIME_CONST, height_rate_ff=1.0, speed_tc=self.TECS_TIME_CONST,
-            climb_max=self.TECS_CLMB_MAX, sink_max=self.TECS_SINK_MAX,
-            speed_weight=self.TECS_SPDWEIGHT, throttle_damping=self.TECS_THR_DAMP,
-            throttle_integ=self.TECS_INTEG_GAIN, pitch_damping=self.TECS_PTCH_DAMP,
-            pitch_integ=self.TECS_INTEG_GAIN, thrust_trim=self.TRIM_THROTTLE,
-            thrust_min=self.THR_MIN, thrust_max=self.THR_MAX,
-            pitch_offset=self.PTCH_TRIM_DEG * DEG, pitch_min=self.TECS_PITCH_MIN * DEG,
-            pitch_max=self.TECS_PITCH_MAX * DEG)
+    def pitch_limits(self):
+        """(min, max) [rad] of the TECS pitch demand (AP_TECS.cpp:1257-1267)."""
+        high = (self.PTCH_LIM_MAX_DEG if self.TECS_PITCH_MAX == 0.0
+                else min(self.TECS_PITCH_MAX, self.PTCH_LIM_MAX_DEG))
+        low = (self.PTCH_LIM_MIN_DEG if self.TECS_PITCH_MIN >= 0.0
+               else max(self.TECS_PITCH_MIN, self.PTCH_LIM_MIN_DEG))
+        return low * DEG, max(high, low) * DEG
+
+    def tecs_params(self, thrust_full):
+        """ApTecsParams, the thrust keys [N] normalized by ``thrust_full`` [N]."""
+        low, high = self.pitch_limits()
+        return ApTecsParams(
+            climb_max=self.TECS_CLMB_MAX, sink_min=self.TECS_SINK_MIN,
+            sink_max=self.TECS_SINK_MAX, time_const=self.TECS_TIME_CONST,
+            throttle_damping=self.TECS_THR_DAMP, integ_gain=self.TECS_INTEG_GAIN,
+            vert_accel=self.TECS_VERT_ACC, speed_omega=self.TECS_SPD_OMEGA,
+            speed_weight=self.TECS_SPDWEIGHT, pitch_damping=self.TECS_PTCH_DAMP,
+            pitch_max=high, pitch_min=low, height_demand_tc=self.TECS_HDEM_TCONST,
+            airspeed_cruise=self.AIRSPEED_CRUISE, airspeed_min=self.AIRSPEED_MIN,
+            airspeed_max=self.AIRSPEED_MAX, throttle_cruise=self.TRIM_THROTTLE / thrust_full,
+            throttle_min=self.THR_MIN / thrust_full, throttle_max=self.THR_MAX / thrust_full,
+            throttle_slewrate=self.THR_SLEWRATE)
 
 
-class ArduPilotTailsitterTransition(Controller):
-    """The ArduPilot-style forward transition of the module docstring.
+class ArduPilotTailsitterTransition(PhasedLaw):
+    """ArduPlane's forward transition of the module docstring.
 
     Parameters
     ----------
     config : ArduPilotConfig.
-    aircraft : AircraftParams the autopilot is tuned for (mass, gravity).
+    aircraft : AircraftParams the autopilot is tuned for (its weight: the learnt hover
+        throttle).
     control_period : float, s.
-    airspeed_target : ``path`` or ``final`` (control.fixed_wing.airspeed_setpoint).
+    thrust_full : float, N; normalized throttle 1.
+    final_altitude : float, m; the path's altitude at t_N, the fixed-wing target.
+    airspeed_target : ``path`` or ``final`` (path setpoints only).
     final_speed : float, m/s; VN of the path.
     """
 
-    def __init__(self, config, aircraft, control_period, airspeed_target="path",
-                 final_speed=15.0):
+    def __init__(self, config, aircraft, control_period, thrust_full=31.4, final_altitude=0.0,
+                 airspeed_target="path", final_speed=15.0):
+        if airspeed_target not in AIRSPEED_TARGETS:
+            raise ValueError(f"airspeed_target {airspeed_target!r}: one of {AIRSPEED_TARGETS}")
         self.config = config
-        self.control_period = float(control_period)
-        self.transition_start = config.transition_start
+        self.control_period = dt = float(control_period)
+        self.thrust_full = float(thrust_full)
+        self.final_altitude = float(final_altitude)
         self.airspeed_target = airspeed_target
         self.final_speed = float(final_speed)
-        dt = self.control_period
-        self.vertical = VerticalControl(config.vertical_gains(), aircraft.mass * aircraft.gravity,
+        self.path_setpoints = config.setpoints == "path"
+        self.transition_start = config.transition_start
+        self.hover_thrust = aircraft.mass * aircraft.gravity
+        self.vertical = VerticalControl(config.vertical_gains(), self.hover_thrust,
                                         aircraft.gravity, dt)
-        self.vtol_pitch = PitchControl(config.vtol_pitch_gains(), dt)
+        self.attitude = ShapedAttitude(config.shaping_gains(), dt)
         self.fw_pitch = PitchControl(config.fixed_wing_pitch_gains(), dt)
-        self.energy = EnergyHold(config.energy_gains(), aircraft.mass, aircraft.gravity, dt)
-        self.tilt_rate = config.Q_TAILSIT_RAT_FW * DEG             # [rad/s]
+        self.tecs = ApTecs(config.tecs_params(self.thrust_full), dt)
+        self.speed_rate = SpeedRate(AP_SPEED_RATE_TC, dt)
+        self.tilt_rate = config.transition_rate() * DEG        # [rad/s]
         self.reset()
 
-    def reset(self):
-        """Hover, before the transition command; every loop reset."""
-        self.phase = "hover"
-        self.phase_start = 0.0
-        self.event = ""
-        self.last_thrust = None
-        self.transition_thrust = 0.0
-        self.fw_limit_pitch = None      # [rad] Theta at the switch; None: limiter off
-        for loop in (self.vertical, self.vtol_pitch, self.fw_pitch, self.energy):
-            loop.reset()
+    def reset_loops(self):
+        self.vertical.reset()
+        self.attitude.reset(HOVER_PITCH)
+        self.fw_pitch.reset()
+        self.speed_rate.reset()
+        self.tecs.started = False
+        self.hold_altitude = None
+        self.throttle_in = 0.0         # [N] the attitude controller's throttle before boost
+        self.initial_tilt = 0.0        # [rad] attitude target's pitch from vertical at the start
+        self.fw_throttle = None        # [-] the fixed-wing throttle output (slewed)
+        self.fw_limit_pitch = None     # [rad] Theta at the switch; None: limiter off
 
     # -- phase logic ------------------------------------------------------------------
-    def transition_pitch_setpoint(self, elapsed):
-        """(Theta_sp [rad], dTheta_sp/dt [rad/s]) at ``elapsed`` [s] into the transition."""
-        tilt = self.tilt_rate * elapsed
-        if tilt >= AP_MAX_TILT:
-            return HOVER_PITCH - AP_MAX_TILT, 0.0
-        return HOVER_PITCH - tilt, -self.tilt_rate
+    def transition_pitch_command(self, elapsed):
+        """Theta_cmd [rad] ``elapsed`` [s] into the transition: nav_pitch = initial -
+        RAT_FW elapsed in the VTOL frame, within +-85 deg."""
+        tilt = clamp(self.initial_tilt + self.tilt_rate * elapsed, -AP_MAX_TILT, AP_MAX_TILT)
+        return HOVER_PITCH - tilt
 
     def transition_timeout(self):
-        """[s]: (Q_TAILSIT_ANGLE + initial tilt 0) / Q_TAILSIT_RAT_FW x 1.5."""
-        return AP_TIMEOUT_FACTOR * self.config.Q_TAILSIT_ANGLE / self.config.Q_TAILSIT_RAT_FW
+        """[s]: (Q_TAILSIT_ANGLE + initial pitch) / RAT_FW x 1.5, the initial pitch [deg] in
+        the VTOL frame, positive nose up (a tilt forward lowers it)."""
+        initial_deg = -self.initial_tilt / DEG
+        return AP_TIMEOUT_FACTOR * (self.config.Q_TAILSIT_ANGLE + initial_deg) / (
+            self.tilt_rate / DEG)
 
     def transition_complete(self, pitch, elapsed):
         """'' while waiting, else why fixed-wing flight starts: the tilt passed
         Q_TAILSIT_ANGLE or the timeout ran out."""
-        if HOVER_PITCH - pitch > self.config.Q_TAILSIT_ANGLE * DEG:
+        if abs(HOVER_PITCH - pitch) > self.config.Q_TAILSIT_ANGLE * DEG:
             return "Q_TAILSIT_ANGLE reached"
         if elapsed > self.transition_timeout():
             return "transition timeout"
         return ""
 
     def fixed_wing_pitch_limit(self, pitch_sp, elapsed):
-        """The pitch setpoint [rad] after ArduPilot's post-transition limiter: at least
-        Theta_switch - RAT_FW elapsed while that limit is above 0 and above the demand."""
+        """The pitch demand [rad] after the post-transition limiter: at least Theta_switch -
+        RAT_FW elapsed while that limit is above 0 and above the demand."""
         if self.fw_limit_pitch is None:
             return pitch_sp
         limit = self.fw_limit_pitch - self.tilt_rate * elapsed
@@ -226,49 +315,98 @@ class ArduPilotTailsitterTransition(Controller):
             return pitch_sp
         return limit
 
-    def _enter(self, phase, t, event):
-        self.phase, self.phase_start, self.event = phase, t, event
-
-    def _update_phase(self, t, pitch):
+    def update_phase(self, t, measured_state, ref):
+        pitch = measured_state[4]
+        if self.hold_altitude is None:
+            self.hold_altitude = -measured_state[1]
         if self.phase == "hover" and t >= self.transition_start:
-            self._enter("transition", t, "transition command")
-            hover = self.vertical.hover_thrust
-            self.transition_thrust = max(hover, self.last_thrust or hover)
+            self.enter("transition", t, "transition command")
+            self.initial_tilt = clamp(HOVER_PITCH - self.attitude.target, -AP_MAX_TILT,
+                                      AP_MAX_TILT)
         if self.phase == "transition":
             reason = self.transition_complete(pitch, t - self.phase_start)
             if reason:
-                self._enter("fixed_wing", t, reason)
-                self.fw_limit_pitch = min(pitch, AP_MAX_TILT)
+                self.enter("fixed_wing", t, reason)
+                self.fw_limit_pitch = clamp(pitch, -AP_MAX_TILT, AP_MAX_TILT)
+        elif self.phase == "fixed_wing" and self.back_transition_commanded(t):
+            self.enter("back_transition", t, "back-transition command")
 
-    # -- one step ---------------------------------------------------------------------
-    def step(self, t, measured_state, ref):
-        _, z, _, z_dot, pitch, rate = measured_state
-        altitude, climb, speed = -z, -z_dot, airspeed(measured_state)
-        self._update_phase(t, pitch)
-        elapsed = t - self.phase_start
-        if self.phase == "fixed_wing":
-            speed_sp, speed_rate_ff = airspeed_setpoint(self.airspeed_target, ref,
-                                                        self.final_speed)
-            thrust, unlimited, tecs_pitch, climb_sp, _ = self.energy.step(
-                -ref.Z, -ref.Z_dot, speed_sp, speed_rate_ff, altitude, climb, speed)
-            pitch_sp = self.fixed_wing_pitch_limit(tecs_pitch, elapsed)
-            moment, rate_sp = self.fw_pitch.step(pitch_sp, pitch, rate)
-            trim = self.config.TRIM_THROTTLE
-            parts = (("trim", trim, 0.0), ("energy", unlimited - trim, 0.0),
-                     ("limit", thrust - unlimited, 0.0), ("pitch", 0.0, moment))
-        elif self.phase == "transition":
-            pitch_sp, pitch_rate_sp = self.transition_pitch_setpoint(elapsed)
-            thrust, climb_sp = self.transition_thrust, math.nan
-            moment, rate_sp = self.vtol_pitch.step(pitch_sp, pitch, rate, pitch_rate_sp)
-            parts = (("transition_throttle", thrust, 0.0), ("pitch", 0.0, moment))
+    # -- the phases -------------------------------------------------------------------
+    def _vtol_thrust(self, thrust_in, pitch):
+        """(thrust [N], boosted thrust before the VTOL limits [N])."""
+        c = self.config
+        boosted = angle_boost(thrust_in, HOVER_PITCH - pitch) if c.Q_A_ANGLE_BOOST else thrust_in
+        return clamp(boosted, c.thrust_min, c.thrust_max), boosted
+
+    def _tecs(self, measured_state, ref, vtol):
+        """AP_TECS and the slewed fixed-wing throttle of this step."""
+        _, z, _, z_dot, pitch, _ = measured_state
+        speed = airspeed(measured_state)
+        if self.path_setpoints:
+            speed_dem, _ = airspeed_setpoint(self.airspeed_target, ref, self.final_speed)
+            reference = (-ref.Z, -ref.Z_dot)
         else:
-            pitch_sp = HOVER_PITCH
-            thrust, unlimited, climb_sp = self.vertical.step(-ref.Z, -ref.Z_dot, -ref.Z_ddot,
-                                                             altitude, climb)
-            moment, rate_sp = self.vtol_pitch.step(pitch_sp, pitch, rate)
-            hover = self.vertical.hover_thrust
-            parts = (("hover", hover, 0.0), ("vertical", unlimited - hover, 0.0),
-                     ("limit", thrust - unlimited, 0.0), ("pitch", 0.0, moment))
-        self.last_thrust = thrust
+            speed_dem, reference = self.config.AIRSPEED_CRUISE, None
+        throttle, unlimited, pitch_dem, climb_dem = self.tecs.step(
+            -z, -z_dot, speed, self.speed_rate.rate, pitch, self.final_altitude, speed_dem, vtol,
+            reference)
+        rate = self.config.THR_SLEWRATE
+        if self.fw_throttle is None or rate <= 0.0:
+            self.fw_throttle = throttle
+        else:
+            self.fw_throttle = slew(throttle, self.fw_throttle, rate * 0.01 * self.control_period)
+        return throttle, unlimited, pitch_dem, climb_dem
+
+    def _command(self, thrust, moment, parts, pitch_sp, rate_sp, climb_sp, measured_state,
+                 elapsed):
         return Command(thrust, moment, parts, self.phase,
-                       BaselineDetails(pitch_sp, rate_sp, climb_sp, speed, elapsed, self.event))
+                       BaselineDetails(pitch_sp, rate_sp, climb_sp, airspeed(measured_state),
+                                       elapsed, self.event))
+
+    def step(self, t, measured_state, ref):
+        self.speed_rate.update(airspeed(measured_state))
+        return super().step(t, measured_state, ref)
+
+    def fly_hover(self, t, measured_state, ref, elapsed):
+        _, z, _, z_dot, pitch, rate = measured_state
+        setpoints = ((-ref.Z, -ref.Z_dot, -ref.Z_ddot) if self.path_setpoints
+                     else (self.hold_altitude, None, None))
+        thrust_in, unlimited, climb_sp = self.vertical.step(*setpoints, -z, -z_dot)
+        self.throttle_in = thrust_in
+        thrust, boosted = self._vtol_thrust(thrust_in, pitch)
+        moment, rate_sp = self.attitude.step(HOVER_PITCH, pitch, rate)
+        hover = self.hover_thrust
+        parts = (("hover", hover, 0.0), ("vertical", unlimited - hover, 0.0),
+                 ("boost", boosted - thrust_in, 0.0),
+                 ("limit", thrust - boosted + thrust_in - unlimited, 0.0), ("pitch", 0.0, moment))
+        return self._command(thrust, moment, parts, HOVER_PITCH, rate_sp, climb_sp,
+                             measured_state, elapsed)
+
+    def fly_transition(self, t, measured_state, ref, elapsed):
+        pitch, rate = measured_state[4], measured_state[5]
+        command = self.transition_pitch_command(elapsed)
+        moment, rate_sp = self.attitude.step(command, pitch, rate)
+        self.throttle_in = max(self.hover_thrust, self.throttle_in)
+        thrust, boosted = self._vtol_thrust(self.throttle_in, pitch)
+        self._tecs(measured_state, ref, vtol=True)
+        parts = (("transition_throttle", self.throttle_in, 0.0),
+                 ("boost", boosted - self.throttle_in, 0.0), ("limit", thrust - boosted, 0.0),
+                 ("pitch", 0.0, moment))
+        return self._command(thrust, moment, parts, command, rate_sp, math.nan, measured_state,
+                             elapsed)
+
+    def fly_fixed_wing(self, t, measured_state, ref, elapsed):
+        c = self.config
+        pitch, rate = measured_state[4], measured_state[5]
+        throttle, unlimited, pitch_dem, climb_sp = self._tecs(measured_state, ref, vtol=False)
+        nav_pitch = self.fixed_wing_pitch_limit(pitch_dem, elapsed)
+        pitch_sp = nav_pitch + c.PTCH_TRIM_DEG * DEG
+        moment, rate_sp = self.fw_pitch.step(pitch_sp, pitch, rate)
+        full = self.thrust_full
+        thrust = self.fw_throttle * full
+        trim = c.TRIM_THROTTLE
+        parts = (("trim", trim, 0.0), ("energy", unlimited * full - trim, 0.0),
+                 ("limit", (throttle - unlimited) * full, 0.0),
+                 ("slew", thrust - throttle * full, 0.0), ("pitch", 0.0, moment))
+        return self._command(thrust, moment, parts, pitch_sp, rate_sp, climb_sp, measured_state,
+                             elapsed)

@@ -14,11 +14,23 @@ the law's phase and its diagnostics. Every law is deterministic: two flights aft
 import math
 from dataclasses import dataclass
 
-__all__ = ["Command", "Controller", "airspeed", "PHASES"]
+__all__ = ["Command", "Controller", "PhasedLaw", "airspeed", "PHASES", "BASELINE_EDGES"]
 
 # Phases a law reports: ``track`` (the paper's law), ``open_loop`` (trim only); the
-# baselines fly ``hover`` -> ``transition`` -> ``fixed_wing``, or ``abort`` (back to hover).
-PHASES = ("track", "open_loop", "hover", "transition", "fixed_wing", "abort")
+# baselines fly ``hover`` -> ``transition`` -> ``fixed_wing``, or ``abort`` (back to hover);
+# ``back_transition`` (level flight back to hover) is declared for the baselines' phase
+# machine, and no law enters it yet.
+PHASES = ("track", "open_loop", "hover", "transition", "fixed_wing", "back_transition",
+          "abort")
+
+# The baselines' phase machine: {phase: phases it may change to}.
+BASELINE_EDGES = {
+    "hover": ("transition",),
+    "transition": ("fixed_wing", "abort"),
+    "fixed_wing": ("back_transition", "abort"),
+    "back_transition": ("hover", "fixed_wing"),
+    "abort": (),
+}
 
 
 @dataclass(frozen=True)
@@ -63,6 +75,57 @@ class Controller:
     def step(self, t, measured_state, ref):
         """Command (a ``Command``) for ``measured_state`` at time ``t`` [s] and ``ref``."""
         raise NotImplementedError
+
+
+class PhasedLaw(Controller):
+    """A law flown as a phase machine (the autopilot baselines): the phase, when it began
+    and why, one method per phase, and the changes ``BASELINE_EDGES`` allows.
+
+    ``step`` calls ``update_phase(t, measured_state, ref)`` (the subclass's switching
+    conditions, which call ``enter``), then the method ``fly_<phase>(t, measured_state,
+    ref, elapsed)`` of the phase it is in, with ``elapsed`` [s] since the phase began.
+    A subclass implements ``reset_loops`` (its loops and their state), ``update_phase``
+    and a ``fly_`` method per phase it reaches. ``back_transition_commanded(t)`` is the
+    hook of the back-transition (level flight to hover): False here, so no law reaches
+    ``back_transition`` (and ``fly_back_transition`` is not written yet).
+    """
+
+    edges = BASELINE_EDGES
+    initial_phase = "hover"
+
+    def reset(self):
+        """The initial phase, no event, every loop reset."""
+        self.phase = self.initial_phase
+        self.phase_start = 0.0      # [s] time the phase began
+        self.event = ""             # why the last phase change happened
+        self.reset_loops()
+
+    def reset_loops(self):
+        raise NotImplementedError
+
+    def enter(self, phase, t, event):
+        """Change to ``phase`` at ``t`` [s] because of ``event``; RuntimeError for a change
+        the phase machine does not have (a bug of the law)."""
+        if phase not in self.edges.get(self.phase, ()):
+            raise RuntimeError(f"{type(self).__name__}: no phase change {self.phase} -> "
+                               f"{phase}; allowed: {', '.join(self.edges.get(self.phase, ())) or 'none'}")
+        self.phase, self.phase_start, self.event = phase, float(t), event
+
+    def back_transition_commanded(self, t):
+        """True once a back-transition to hover is commanded (no law commands one yet)."""
+        return False
+
+    def update_phase(self, t, measured_state, ref):
+        raise NotImplementedError
+
+    def step(self, t, measured_state, ref):
+        self.update_phase(t, measured_state, ref)
+        fly = getattr(self, "fly_" + self.phase)
+        return fly(t, measured_state, ref, t - self.phase_start)
+
+    def fly_back_transition(self, t, measured_state, ref, elapsed):
+        raise NotImplementedError(f"{type(self).__name__}: the back-transition is not "
+                                  f"implemented")
 
 
 def airspeed(state):

@@ -2,25 +2,33 @@
 
     controller:
       law: lq | trim | px4 | ardupilot       # lq: the paper's (IV.1), the default
-      airspeed_target: path | final          # baselines' fixed-wing airspeed setpoint
-      px4: {VT_F_TRANS_DUR: 3.5, ...}        # control/px4.py
-      ardupilot: {Q_TAILSIT_RAT_FW: 50, ...} # control/ardupilot.py
+      airspeed_target: path | final          # the baselines' path setpoints: airspeed
+      thrust_full: 31.4                      # [N] the baselines' throttle 1
+      px4: {preset: stock | path, VT_F_TRANS_DUR: 5, ...}        # control/px4.py
+      ardupilot: {preset: stock | path, Q_TAILSIT_ANGLE: 45, ...} # control/ardupilot.py
 
 Every law is a ``control.base.Controller``: ``reset()``, ``step(t, measured_state, ref)
--> Command``.
+-> Command``. A baseline's ``preset`` gives each key of its section that the scenario
+does not set (``stock``: the autopilot's defaults, the default preset; ``path``: the
+tuned set of docs/baselines.md); a key the scenario sets wins.
 """
 
 from dataclasses import dataclass
 
+from ..errors import ParameterError
 from ..schema import param, section
 from .ardupilot import ArduPilotConfig, ArduPilotTailsitterTransition
 from .fixed_wing import AIRSPEED_TARGETS
 from .px4 import Px4Config, Px4FrontTransition
 from .trim import TrimLaw
 
-__all__ = ["ControllerConfig", "make_controller", "LAWS"]
+__all__ = ["ControllerConfig", "make_controller", "LAWS", "BASELINES", "VARIANTS",
+           "variant_values", "final_altitude"]
 
 LAWS = ("lq", "trim", "px4", "ardupilot")
+BASELINES = ("px4", "ardupilot")
+# Labels of a baseline flown with a preset other than its default: "<law>:<preset>".
+VARIANTS = ("px4:path", "ardupilot:path")
 
 
 @dataclass(frozen=True)
@@ -28,13 +36,31 @@ class ControllerConfig:
     """The control law flown and the baselines' parameters (docs/baselines.md)."""
 
     law: str = param("lq", "", "control law: lq (the paper's (IV.1)), trim (open-loop trim), "
-                     "px4 or ardupilot (autopilot-style baselines)", choices=LAWS)
-    airspeed_target: str = param("path", "", "baselines' fixed-wing airspeed setpoint: path "
-                                 "(V-bar(t) and its rate) or final (VN held)",
+                     "px4 or ardupilot (autopilot baselines)", choices=LAWS)
+    airspeed_target: str = param("path", "", "baselines' airspeed setpoint with path "
+                                 "setpoints: path (V-bar(t) and its rate) or final (VN held)",
                                  choices=AIRSPEED_TARGETS)
-    px4: Px4Config = section(Px4Config, "PX4-style front transition (control/px4.py)")
-    ardupilot: ArduPilotConfig = section(ArduPilotConfig, "ArduPilot-style forward "
+    thrust_full: float = param(31.4, "N", "the baselines' full thrust, their normalized "
+                               "throttle 1 (2 m g of the 1.6 kg SWQA)", gt=0.0)
+    px4: Px4Config = section(Px4Config, "PX4 v1.15 front transition (control/px4.py)")
+    ardupilot: ArduPilotConfig = section(ArduPilotConfig, "ArduPlane 4.6 forward "
                                          "transition (control/ardupilot.py)")
+
+
+def variant_values(label):
+    """The scenario values that fly ``label``: a law (``px4``) or a baseline with a preset
+    (``px4:path``). ParameterError naming the valid labels otherwise."""
+    law, _, preset = label.partition(":")
+    if law in LAWS and not preset:
+        return {"controller.law": law}
+    if label in VARIANTS:
+        return {"controller.law": law, f"controller.{law}.preset": preset}
+    raise ParameterError(f"law {label!r}: unknown; valid: {', '.join(LAWS + VARIANTS)}")
+
+
+def final_altitude(scenario):
+    """[m] The path's altitude -Z-bar(t_N) at its end: the baselines' fixed-wing target."""
+    return -scenario.reference_path().position(scenario.path.t_N)[1]
 
 
 def make_controller(scenario, control_period=None, design=None):
@@ -47,7 +73,7 @@ def make_controller(scenario, control_period=None, design=None):
     design : ControllerDesign for ``lq``, designed from the scenario when omitted.
 
     The baselines are tuned for the aircraft the controller knows (``design.aircraft``:
-    mass and gravity for the hover thrust and the energy law).
+    its weight is their hover thrust) and fly to the path's final altitude.
     """
     if control_period is None:
         control_period = 1.0 / scenario.simulation.control_rate
@@ -56,8 +82,7 @@ def make_controller(scenario, control_period=None, design=None):
         return (design or scenario.controller_design()).control_law(control_period)
     if c.law == "trim":
         return TrimLaw(control_period)
-    if c.law == "px4":
-        return Px4FrontTransition(c.px4, scenario.design.aircraft, control_period,
-                                  c.airspeed_target, scenario.path.VN)
-    return ArduPilotTailsitterTransition(c.ardupilot, scenario.design.aircraft, control_period,
-                                         c.airspeed_target, scenario.path.VN)
+    law = Px4FrontTransition if c.law == "px4" else ArduPilotTailsitterTransition
+    config = c.px4 if c.law == "px4" else c.ardupilot
+    return law(config, scenario.design.aircraft, control_period, c.thrust_full,
+               final_altitude(scenario), c.airspeed_target, scenario.path.VN)

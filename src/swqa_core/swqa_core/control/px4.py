@@ -1,132 +1,191 @@
-"""PX4-style tail-sitter front transition: a stand-in of PX4's logic, not PX4's code.
+"""PX4's tail-sitter front transition, as PX4 v1.15 flies it: a stand-in of PX4's logic
+on the SWQA's longitudinal plane, not PX4's code.
 
-It mirrors vtol_att_control (tailsitter.cpp, vtol_type.cpp) of PX4-Autopilot:
+Sources (docs/baselines.md has the table): PX4-Autopilot v1.14.0 (read at the import
+commit 24441a6 of huatingzhihoudahao/KBT_VTOL_PX4_v1.14), whose logic v1.15 keeps where
+it is mirrored here, and for what v1.15 changed, PX4 PR #23033 (the tail-sitter thrust
+blend) and the v1.15 parameter files (FW_T_THR_DAMPING, FW_T_THR_INTEG).
 
-hover (t < controller.px4.transition_start)
-    Theta_sp = 90 deg; thrust from the multicopter altitude loop (MPC_*); pitch moment
-    from the multicopter attitude and rate loops (MC_PITCH_P, MC_PITCHRATE_*).
+hover (before ``transition_start``)
+    Multicopter: the vertical loop (MPC_*) holds the altitude where the flight began,
+    attitude P (MC_PITCH_P) around the rate loop.
 transition (TRANSITION_FRONT_P1)
-    Theta_sp(t) = max(90 deg - (90 deg / VT_F_TRANS_DUR) (t - t_start), FW_PSP_OFF): the
-    tilt grows at 90 deg per VT_F_TRANS_DUR and stops at the fixed-wing pitch, as
-    PX4's ``trans_pitch_rate = pi/2 / VT_F_TRANS_DUR`` does. Thrust stays with the
-    multicopter altitude loop (PX4 passes the MC collective through, with no tilt
-    compensation); the moment with the MC attitude loops. Complete when the tilt from
-    vertical reaches 60 deg (PX4 ``PITCH_THRESHOLD_AUTO_TRANSITION_TO_FW`` = -60 deg in the
-    hover frame: Theta <= 30 deg here) and the airspeed is >= VT_ARSP_TRANS
-    (``isFrontTransitionCompletedBase``); quad-chute when the transition lasts longer than
-    VT_TRANS_TIMEOUT (``isFrontTransitionTimeout``; 0 disables it).
+    Attitude: tailsitter.cpp:215-223 rotates the setpoint from the hover setpoint at
+    pi/2 / VT_F_TRANS_DUR while its tilt is below pi/2 - FW_PSP_OFF. Vertical:
+    FlightTaskTransition.cpp:73-122 sets no position setpoint and no vertical
+    acceleration, and a climb-rate setpoint that starts at the climb rate of the previous
+    setpoint (the measured one when it had none) and decays to 0 through an AlphaFilter
+    of tau = 2 s (FlightTaskTransition.hpp:64), every step u <- (1 - a) u, a = dt /
+    (tau + dt): after 2 s it is e^-1 of its start to 0.13 % at 200 Hz. The horizontal
+    acceleration it asks, tan(FW_PSP_OFF) g, tilts the collective's planned axis by
+    FW_PSP_OFF (PositionControl.cpp:207-212). The thrust is the multicopter collective
+    (tailsitter.cpp:236), with no compensation of the real tilt.
+    Complete (Tailsitter::isFrontTransitionCompletedBase, tailsitter.cpp:324-349) when
+    the pitch in the hover frame is at most PITCH_THRESHOLD_AUTO_TRANSITION_TO_FW =
+    -1.05 rad (tailsitter.h:52; Theta <= 29.84 deg here) and the airspeed is at least
+    VT_ARSP_TRANS. Quad-chute (vtol_type.cpp:295-349) when the transition lasts longer
+    than VT_TRANS_TIMEOUT, or the altitude falls VT_QC_T_ALT_LOSS below the transition's
+    start, in the transition or in the 5 s after it.
 fixed_wing (FW_MODE)
-    Thrust and pitch setpoint from the shared energy hold (control/fixed_wing.py, TECS
-    parameters FW_T_*), the moment from the fixed-wing attitude and rate loops
-    (FW_P_TC, FW_PR_*). The thrust is blended from the last multicopter thrust to the
-    TECS thrust over 1 s (``THROTTLE_BLENDING_DUR_S``).
+    TECS (control/fixed_wing.py ``Px4Tecs``), started from the present state at the
+    switch (FixedwingPositionControl.cpp:2576-2579), flies to the path's final altitude
+    (a waypoint at the take-off's end) through its reference model at FW_T_CLMB_R_SP, at
+    FW_AIRSPD_TRIM, the airspeed setpoint ramped up at 2 m/s^2 from the airspeed at the
+    switch (FixedwingPositionControl.cpp:2535-2562). Pitch setpoint = TECS + FW_PSP_OFF
+    (FixedwingPositionControl.cpp:2094-2102), rate = error / FW_P_TC, the fixed-wing rate
+    loop. Thrust: TECS, blended from the last multicopter thrust over 1 s
+    (THROTTLE_BLENDING_DUR_S, vtol_type.cpp:136-145; for tail-sitters from PR #23033, v1.15).
 abort (quad-chute)
-    Back to hover: Theta_sp = 90 deg, altitude held where the abort happened, MC loops.
+    Back to hover: Theta_sp = 90 deg, the altitude where it happened held, MC loops.
 
-Setpoints come from the reference path: altitude -Z-bar(t) with the feedforward of its
-climb rate -dZ-bar/dt (and, in the multicopter loop, of its vertical acceleration
--d2Z-bar/dt2, as a PX4 trajectory setpoint carries), airspeed per
-``controller.airspeed_target``. Measured airspeed |(dX/dt, dZ/dt)| (no wind). Gains are
-in SI (moments in N m; PX4's are normalized) and tuned for the 1.6 kg SWQA;
-docs/baselines.md gives each value and why. Not modelled: the horizontal position loop,
-the other quad-chute triggers, the hover-thrust estimator (its converged value, the
-weight, is used), PX4's TECS airspeed filter and underspeed logic.
+``controller.px4.setpoints: path`` (preset ``path``) replaces the setpoints by the
+reference path's: altitude -Z-bar(t) with its climb rate and vertical acceleration fed
+forward in the multicopter phases, the path's altitude and climb rate as TECS's reference
+(in place of the reference model) and the airspeed of ``controller.airspeed_target`` with
+its rate fed forward. Thrust in N (normalized throttle x ``controller.thrust_full``),
+moments in N m; the rate loops are sized from I_y (docs/baselines.md). Not modelled: the
+horizontal loops, the other quad-chute triggers (off by default), the air-density
+corrections (1 at sea level), waiting for TECS's first output, gain scaling.
 """
 
+import math
 from dataclasses import dataclass
 
 from ..schema import param
-from .base import Command, Controller, airspeed
-from .fixed_wing import EnergyHold, EnergyHoldGains, airspeed_setpoint
-from .loops import (DEG, HOVER_PITCH, BaselineDetails, PitchControl, PitchGains,
-                    VerticalControl, VerticalGains)
+from .base import Command, PhasedLaw, airspeed
+from .fixed_wing import AIRSPEED_TARGETS, Px4Tecs, Px4TecsParams, airspeed_setpoint
+from .loops import (DEG, HOVER_PITCH, AlphaFilter, BaselineDetails, PitchControl, PitchGains,
+                    RateGains, VerticalControl, VerticalGains, clamp)
 
-__all__ = ["Px4Config", "Px4FrontTransition", "PX4_FW_PITCH", "PX4_THROTTLE_BLEND_DURATION"]
+__all__ = ["Px4Config", "Px4FrontTransition", "PX4_FW_PITCH", "PX4_THROTTLE_BLEND_DURATION",
+           "PX4_TRANSITION_CLIMB_TC", "PRESETS", "SETPOINTS"]
 
-# PITCH_THRESHOLD_AUTO_TRANSITION_TO_FW = -1.05 rad (-60 deg) in PX4's hover frame:
-PX4_FW_PITCH = HOVER_PITCH - 1.05          # [rad] Theta at which the tilt condition holds
-PX4_THROTTLE_BLEND_DURATION = 1.0          # [s] THROTTLE_BLENDING_DUR_S of vtol_type.cpp
+PRESETS = ("stock", "path")
+SETPOINTS = ("autopilot", "path")
+
+# PITCH_THRESHOLD_AUTO_TRANSITION_TO_FW = -1.05 rad (-60 deg) in the hover frame (tailsitter.h:52)
+PX4_FW_PITCH = HOVER_PITCH - 1.05          # [rad] Theta at which the pitch condition holds
+PX4_THROTTLE_BLEND_DURATION = 1.0          # [s] THROTTLE_BLENDING_DUR_S (vtol_type.h)
+PX4_TRANSITION_CLIMB_TC = 2.0              # [s] _vel_z_filter_time_const (FlightTaskTransition.hpp:64)
+PX4_QC_ALT_LOSS_WINDOW = 5.0               # [s] after the switch (vtol_type.cpp:301)
+PX4_AIRSPEED_RAMP = 2.0                    # [m/s^2] after the switch (FixedwingPositionControl.cpp:2553)
+
+
+def _p(default, unit, doc, path=None, **limits):
+    """A key of the section: PX4's default, and the ``path`` preset's value if it departs."""
+    return param(default, unit, doc, presets=None if path is None else {"path": path}, **limits)
 
 
 @dataclass(frozen=True)
 class Px4Config:
-    """``controller.px4``: PX4 parameter names; SI where PX4 normalizes (see docs/baselines.md)."""
+    """``controller.px4``: PX4 parameter names and defaults (v1.15); N and N m where PX4
+    normalizes (docs/baselines.md). The ``preset`` gives every key a scenario leaves out."""
 
-    transition_start: float = param(0.5, "s", "time the front transition is commanded; "
-                                    "hover before (ours, not an autopilot parameter)", ge=0.0)
-    VT_F_TRANS_DUR: float = param(3.5, "s", "front transition: the pitch setpoint tilts 90 deg "
-                                  "over this time (PX4 default 5)", gt=0.0)
-    VT_ARSP_TRANS: float = param(10.0, "m/s", "airspeed needed to complete the front "
-                                 "transition (PX4 default 10)", gt=0.0)
-    VT_TRANS_TIMEOUT: float = param(15.0, "s", "quad-chute when the front transition lasts "
-                                    "longer; 0: off (PX4 default 15)", ge=0.0)
-    FW_PSP_OFF: float = param(3.0, "deg", "fixed-wing pitch at level flight; the end of the "
-                              "transition tilt (PX4 default 0)")
-    MPC_Z_P: float = param(1.0, "1/s", "altitude error -> climb rate (PX4 default 1)", ge=0.0)
-    MPC_Z_VEL_P_ACC: float = param(4.0, "1/s", "climb-rate error -> vertical acceleration "
-                                   "(PX4 default 4)", ge=0.0)
-    MPC_Z_VEL_I_ACC: float = param(2.0, "1/s^2", "integral of the climb-rate error -> "
-                                   "vertical acceleration (PX4 default 2)", ge=0.0)
-    MPC_Z_VEL_D_ACC: float = param(0.0, "-", "vertical acceleration -> acceleration "
-                                   "(PX4 default 0)", ge=0.0)
-    MPC_Z_VEL_MAX_UP: float = param(8.0, "m/s", "highest climb-rate setpoint (PX4 default 3, "
-                                    "at most 8; the path climbs at up to 5.7)", gt=0.0)
-    MPC_Z_VEL_MAX_DN: float = param(1.5, "m/s", "highest sink-rate setpoint (PX4 default 1.5)",
-                                    gt=0.0)
-    MPC_THR_MIN: float = param(3.77, "N", "lowest multicopter thrust (PX4: 0.12 of full "
-                               "thrust; full thrust 31.4 N here)", ge=0.0)
-    MPC_THR_MAX: float = param(31.4, "N", "highest multicopter thrust (PX4: 1 = full thrust; "
-                               "2 x the weight here)", gt=0.0)
-    MC_PITCH_P: float = param(6.5, "1/s", "pitch error -> pitch-rate setpoint (PX4 default "
-                              "6.5)", ge=0.0)
-    MC_PITCHRATE_MAX: float = param(220.0, "deg/s", "largest multicopter pitch-rate setpoint "
-                                    "(PX4 default 220)", gt=0.0)
-    MC_PITCHRATE_P: float = param(1.2, "N m s/rad", "pitch-rate error -> moment (I_y x 25 "
-                                  "rad/s)", ge=0.0)
-    MC_PITCHRATE_I: float = param(1.2, "N m/rad", "integral of the pitch-rate error -> "
-                                  "moment", ge=0.0)
-    MC_PITCHRATE_D: float = param(0.002, "N m s^2/rad", "pitch acceleration -> moment",
-                                  ge=0.0)
-    MC_PR_INT_LIM: float = param(0.5, "N m", "limit of the rate integrator", gt=0.0)
-    FW_P_TC: float = param(0.2, "s", "fixed-wing attitude time constant: rate setpoint = "
-                           "error / FW_P_TC (PX4 default 0.4)", gt=0.0)
-    FW_P_RMAX_POS: float = param(60.0, "deg/s", "largest nose-up fixed-wing pitch rate "
-                                 "(PX4 default 60)", gt=0.0)
-    FW_P_RMAX_NEG: float = param(60.0, "deg/s", "largest nose-down fixed-wing pitch rate "
-                                 "(PX4 default 60)", gt=0.0)
-    FW_PR_P: float = param(0.72, "N m s/rad", "fixed-wing pitch-rate error -> moment (I_y x "
-                           "15 rad/s)", ge=0.0)
-    FW_PR_I: float = param(2.0, "N m/rad", "integral of the fixed-wing rate error -> moment",
-                           ge=0.0)
-    FW_PR_FF: float = param(0.0, "N m s/rad", "fixed-wing rate setpoint -> moment", ge=0.0)
-    FW_PR_IMAX: float = param(0.5, "N m", "limit of the fixed-wing rate integrator", gt=0.0)
-    FW_P_LIM_MAX: float = param(30.0, "deg", "highest fixed-wing pitch setpoint (PX4 default "
-                                "30)")
-    FW_P_LIM_MIN: float = param(-30.0, "deg", "lowest fixed-wing pitch setpoint (PX4 default "
-                                "-30)")
-    FW_T_ALT_TC: float = param(5.0, "s", "TECS altitude time constant (PX4 default 5)", gt=0.0)
-    FW_T_HRATE_FF: float = param(1.0, "-", "TECS climb-rate feedforward share (PX4 default "
-                                 "0.3)", ge=0.0, le=1.0)
-    FW_T_TAS_TC: float = param(5.0, "s", "TECS airspeed time constant (PX4 default 5)", gt=0.0)
-    FW_T_CLMB_MAX: float = param(8.0, "m/s", "TECS highest climb-rate setpoint (PX4 default "
-                                 "5)", gt=0.0)
-    FW_T_SINK_MAX: float = param(5.0, "m/s", "TECS highest sink-rate setpoint (PX4 default 5)",
+    preset: str = param("stock", "", "parameter set: stock (PX4 v1.15's defaults and its own "
+                        "setpoints) or path (tuned to follow the reference path; "
+                        "docs/baselines.md lists each departure)", choices=PRESETS)
+    setpoints: str = _p("autopilot", "", "setpoints: autopilot (PX4's: decaying climb rate in "
+                        "the transition, then TECS to the path's final altitude) or path (the "
+                        "reference path's; ours)", "path", choices=SETPOINTS)
+    transition_start: float = _p(0.0, "s", "time the front transition is commanded; hover "
+                                 "before (ours, not an autopilot parameter)", 0.5, ge=0.0)
+    VT_F_TRANS_DUR: float = _p(5.0, "s", "front transition: the pitch setpoint tilts 90 deg "
+                               "over this time (PX4 default 5)", 3.5, gt=0.0)
+    VT_ARSP_TRANS: float = _p(10.0, "m/s", "airspeed needed to complete the front transition "
+                              "(PX4 default 10)", gt=0.0)
+    VT_TRANS_TIMEOUT: float = _p(15.0, "s", "quad-chute when the front transition lasts "
+                                 "longer; 0: off (PX4 default 15)", ge=0.0)
+    VT_QC_T_ALT_LOSS: float = _p(20.0, "m", "quad-chute when the altitude falls this far below "
+                                 "the transition's start, in it or 5 s after; 0: off (PX4 "
+                                 "default 20)", ge=0.0)
+    FW_PSP_OFF: float = _p(0.0, "deg", "fixed-wing pitch at level flight; the end of the "
+                           "transition tilt (PX4 default 0)", 3.0)
+    MPC_Z_P: float = _p(1.0, "1/s", "altitude error -> climb rate (PX4 default 1)", ge=0.0)
+    MPC_Z_VEL_P_ACC: float = _p(4.0, "1/s", "climb-rate error -> vertical acceleration (PX4 "
+                                "default 4)", ge=0.0)
+    MPC_Z_VEL_I_ACC: float = _p(2.0, "1/s^2", "integral of the climb-rate error -> vertical "
+                                "acceleration (PX4 default 2)", ge=0.0)
+    MPC_Z_VEL_D_ACC: float = _p(0.0, "-", "vertical acceleration -> acceleration (PX4 "
+                                "default 0)", ge=0.0)
+    MPC_Z_VEL_MAX_UP: float = _p(3.0, "m/s", "highest climb-rate setpoint (PX4 default 3, at "
+                                 "most 8)", 8.0, gt=0.0)
+    MPC_Z_VEL_MAX_DN: float = _p(1.5, "m/s", "highest sink-rate setpoint (PX4 default 1.5)",
                                  gt=0.0)
-    FW_T_SPDWEIGHT: float = param(0.0, "-", "TECS speed weight: 0 pitch holds altitude, 2 "
-                                  "pitch holds airspeed (PX4 default 1)", ge=0.0, le=2.0)
-    FW_T_THR_DAMPING: float = param(0.5, "-", "TECS total-energy-rate error -> thrust, as a "
-                                    "share of the power balance", ge=0.0)
-    FW_T_THR_INTEG: float = param(0.1, "1/s", "TECS total-energy-rate error integral -> "
-                                  "thrust", ge=0.0)
-    FW_T_PTCH_DAMP: float = param(1.0, "-", "TECS energy-balance-rate error -> pitch "
-                                  "(PX4 default 0.1)", ge=0.0)
-    FW_T_I_GAIN_PIT: float = param(0.1, "1/s", "TECS energy-balance-rate error integral -> "
-                                   "pitch (PX4 default 0.1)", ge=0.0)
-    FW_THR_TRIM: float = param(1.18, "N", "fixed-wing trim thrust: level flight at 15 m/s",
+    MPC_THR_MIN: float = _p(3.77, "N", "lowest multicopter thrust (PX4: 0.12 of full thrust)",
+                            ge=0.0)
+    MPC_THR_MAX: float = _p(31.4, "N", "highest multicopter thrust (PX4: 1 = full thrust)",
+                            gt=0.0)
+    MC_PITCH_P: float = _p(6.5, "1/s", "pitch error -> pitch-rate setpoint (PX4 default 6.5)",
+                           ge=0.0)
+    MC_PITCHRATE_MAX: float = _p(220.0, "deg/s", "largest multicopter pitch-rate setpoint "
+                                 "(PX4 default 220)", gt=0.0)
+    MC_PITCHRATE_P: float = _p(1.2, "N m s/rad", "pitch-rate error -> moment (I_y x 25 rad/s)",
                                ge=0.0)
-    FW_THR_MIN: float = param(0.0, "N", "lowest fixed-wing thrust (PX4 default 0)", ge=0.0)
-    FW_THR_MAX: float = param(31.4, "N", "highest fixed-wing thrust (PX4: 1 = full thrust)",
+    MC_PITCHRATE_I: float = _p(1.2, "N m/rad", "integral of the pitch-rate error -> moment",
+                               ge=0.0)
+    MC_PITCHRATE_D: float = _p(0.002, "N m s^2/rad", "pitch acceleration -> moment", ge=0.0)
+    MC_PR_INT_LIM: float = _p(0.5, "N m", "limit of the rate integrator", gt=0.0)
+    FW_P_TC: float = _p(0.4, "s", "fixed-wing attitude time constant: rate setpoint = error / "
+                        "FW_P_TC (PX4 default 0.4)", gt=0.0)
+    FW_P_RMAX_POS: float = _p(60.0, "deg/s", "largest nose-up fixed-wing pitch rate (PX4 "
+                              "default 60)", gt=0.0)
+    FW_P_RMAX_NEG: float = _p(60.0, "deg/s", "largest nose-down fixed-wing pitch rate (PX4 "
+                              "default 60)", gt=0.0)
+    FW_PR_P: float = _p(0.72, "N m s/rad", "fixed-wing pitch-rate error -> moment (I_y x 15 "
+                        "rad/s)", ge=0.0)
+    FW_PR_I: float = _p(2.0, "N m/rad", "integral of the fixed-wing rate error -> moment",
+                        ge=0.0)
+    FW_PR_FF: float = _p(0.0, "N m s/rad", "fixed-wing rate setpoint -> moment", ge=0.0)
+    FW_PR_IMAX: float = _p(0.5, "N m", "limit of the fixed-wing rate integrator", gt=0.0)
+    FW_P_LIM_MAX: float = _p(30.0, "deg", "highest fixed-wing pitch setpoint (PX4 default 30)")
+    FW_P_LIM_MIN: float = _p(-30.0, "deg", "lowest fixed-wing pitch setpoint (PX4 default -30)")
+    FW_AIRSPD_TRIM: float = _p(15.0, "m/s", "cruise airspeed, TECS's airspeed setpoint (PX4 "
+                               "default 15; the SWQA's cruise, the path's VN)", gt=0.0)
+    FW_AIRSPD_MIN: float = _p(10.0, "m/s", "lowest airspeed setpoint, TECS underspeed (PX4 "
+                              "default 10)", gt=0.0)
+    FW_AIRSPD_MAX: float = _p(20.0, "m/s", "highest airspeed setpoint (PX4 default 20)", gt=0.0)
+    FW_T_ALT_TC: float = _p(5.0, "s", "TECS altitude time constant (PX4 default 5)", gt=0.0)
+    FW_T_HRATE_FF: float = _p(0.3, "-", "TECS reference climb-rate feed-forward (PX4 default "
+                              "0.3)", 1.0, ge=0.0, le=1.0)
+    FW_T_TAS_TC: float = _p(5.0, "s", "TECS airspeed time constant (PX4 default 5)", gt=0.0)
+    FW_T_CLMB_MAX: float = _p(5.0, "m/s", "TECS climb rate at full throttle, the limit of its "
+                              "climb-rate setpoint (PX4 default 5)", 15.0, gt=0.0)
+    FW_T_SINK_MAX: float = _p(5.0, "m/s", "TECS highest sink-rate setpoint (PX4 default 5)",
                               gt=0.0)
+    FW_T_SINK_MIN: float = _p(2.0, "m/s", "TECS sink rate at the lowest throttle (PX4 default "
+                              "2)", gt=0.0)
+    FW_T_CLMB_R_SP: float = _p(3.0, "m/s", "TECS reference model's climb rate to an altitude "
+                               "setpoint (PX4 default 3)", gt=0.0)
+    FW_T_SINK_R_SP: float = _p(2.0, "m/s", "TECS reference model's sink rate (PX4 default 2)",
+                               gt=0.0)
+    FW_T_VERT_ACC: float = _p(7.0, "m/s^2", "TECS vertical acceleration limit (PX4 default 7)",
+                              gt=0.0)
+    FW_T_SPDWEIGHT: float = _p(1.0, "-", "TECS speed weight: 0 pitch holds altitude, 2 pitch "
+                               "holds airspeed (PX4 default 1)", 0.0, ge=0.0, le=2.0)
+    FW_T_THR_DAMPING: float = _p(0.05, "-", "TECS throttle damping (PX4 default 0.05)",
+                                 ge=0.0)
+    FW_T_THR_INTEG: float = _p(0.02, "1/s", "TECS throttle integrator gain (PX4 default 0.02)",
+                               ge=0.0)
+    FW_T_PTCH_DAMP: float = _p(0.1, "-", "TECS pitch damping (PX4 default 0.1)", ge=0.0)
+    FW_T_I_GAIN_PIT: float = _p(0.1, "1/s", "TECS pitch integrator gain (PX4 default 0.1)",
+                                ge=0.0)
+    FW_T_STE_R_TC: float = _p(0.4, "s", "TECS total-energy-rate filter (PX4 default 0.4)",
+                              ge=0.0)
+    FW_T_SEB_R_FF: float = _p(1.0, "-", "TECS energy-balance-rate feed-forward (PX4 default 1)",
+                              ge=0.0)
+    FW_T_SPD_STD: float = _p(0.2, "m/s", "TECS airspeed filter: measurement deviation (PX4 "
+                             "default 0.2)", gt=0.0)
+    FW_T_SPD_DEV_STD: float = _p(0.2, "m/s^2", "TECS airspeed filter: rate deviation (PX4 "
+                                 "default 0.2)", gt=0.0)
+    FW_T_SPD_PRC_STD: float = _p(0.2, "m/s^2", "TECS airspeed filter: process noise (PX4 "
+                                 "default 0.2)", gt=0.0)
+    FW_THR_TRIM: float = _p(1.18, "N", "fixed-wing trim thrust: level flight at FW_AIRSPD_TRIM "
+                            "(PX4: 0.6 of full thrust for its airframes)", ge=0.0)
+    FW_THR_MIN: float = _p(0.0, "N", "lowest fixed-wing thrust (PX4 default 0)", ge=0.0)
+    FW_THR_MAX: float = _p(31.4, "N", "highest fixed-wing thrust (PX4: 1 = full thrust)", 16.9,
+                           gt=0.0)
+    FW_THR_SLEW_MAX: float = _p(0.0, "1/s", "TECS throttle slew rate, full range per second; "
+                                "0: none (PX4 default 0)", ge=0.0)
 
     def vertical_gains(self):
         return VerticalGains(self.MPC_Z_P, self.MPC_Z_VEL_P_ACC, self.MPC_Z_VEL_I_ACC,
@@ -134,130 +193,209 @@ class Px4Config:
                              self.MPC_THR_MIN, self.MPC_THR_MAX)
 
     def multicopter_pitch_gains(self):
-        return PitchGains(self.MC_PITCH_P, self.MC_PITCHRATE_MAX * DEG, self.MC_PITCHRATE_P,
-                          self.MC_PITCHRATE_I, self.MC_PITCHRATE_D, 0.0, self.MC_PR_INT_LIM)
+        return PitchGains(self.MC_PITCH_P, self.MC_PITCHRATE_MAX * DEG,
+                          RateGains(self.MC_PITCHRATE_P, self.MC_PITCHRATE_I, self.MC_PITCHRATE_D,
+                                    0.0, self.MC_PR_INT_LIM))
 
     def fixed_wing_pitch_gains(self):
-        return PitchGains(1.0 / self.FW_P_TC, self.FW_P_RMAX_POS * DEG, self.FW_PR_P,
-                          self.FW_PR_I, 0.0, self.FW_PR_FF, self.FW_PR_IMAX,
-                          rate_min=-self.FW_P_RMAX_NEG * DEG)
+        return PitchGains(1.0 / self.FW_P_TC, self.FW_P_RMAX_POS * DEG,
+                          RateGains(self.FW_PR_P, self.FW_PR_I, 0.0, self.FW_PR_FF,
+                                    self.FW_PR_IMAX), rate_min=-self.FW_P_RMAX_NEG * DEG)
 
-    def energy_gains(self):
-        return EnergyHoldGains(
-            height_tc=self.FW_T_ALT_TC, height_rate_ff=self.FW_T_HRATE_FF,
-            speed_tc=self.FW_T_TAS_TC, climb_max=self.FW_T_CLMB_MAX,
-            sink_max=self.FW_T_SINK_MAX, speed_weight=self.FW_T_SPDWEIGHT,
+    def tecs_params(self, thrust_full):
+        """Px4TecsParams, the thrust keys [N] normalized by ``thrust_full`` [N]."""
+        offset = self.FW_PSP_OFF * DEG
+        return Px4TecsParams(
+            climb_max=self.FW_T_CLMB_MAX, sink_min=self.FW_T_SINK_MIN,
+            sink_max=self.FW_T_SINK_MAX, climb_target=self.FW_T_CLMB_R_SP,
+            sink_target=self.FW_T_SINK_R_SP, vert_accel=self.FW_T_VERT_ACC,
+            altitude_tc=self.FW_T_ALT_TC, height_rate_ff=self.FW_T_HRATE_FF,
+            speed_tc=self.FW_T_TAS_TC, speed_weight=self.FW_T_SPDWEIGHT,
             throttle_damping=self.FW_T_THR_DAMPING, throttle_integ=self.FW_T_THR_INTEG,
             pitch_damping=self.FW_T_PTCH_DAMP, pitch_integ=self.FW_T_I_GAIN_PIT,
-            thrust_trim=self.FW_THR_TRIM, thrust_min=self.FW_THR_MIN,
-            thrust_max=self.FW_THR_MAX, pitch_offset=self.FW_PSP_OFF * DEG,
-            pitch_min=self.FW_P_LIM_MIN * DEG, pitch_max=self.FW_P_LIM_MAX * DEG)
+            ste_rate_tc=self.FW_T_STE_R_TC, seb_rate_ff=self.FW_T_SEB_R_FF,
+            speed_std=self.FW_T_SPD_STD, speed_rate_std=self.FW_T_SPD_DEV_STD,
+            speed_process_std=self.FW_T_SPD_PRC_STD, airspeed_trim=self.FW_AIRSPD_TRIM,
+            airspeed_min=self.FW_AIRSPD_MIN, airspeed_max=self.FW_AIRSPD_MAX,
+            throttle_trim=self.FW_THR_TRIM / thrust_full,
+            throttle_min=self.FW_THR_MIN / thrust_full,
+            throttle_max=self.FW_THR_MAX / thrust_full, throttle_slew=self.FW_THR_SLEW_MAX,
+            pitch_min=self.FW_P_LIM_MIN * DEG - offset, pitch_max=self.FW_P_LIM_MAX * DEG - offset)
 
 
-class Px4FrontTransition(Controller):
-    """The PX4-style front transition of the module docstring.
+class Px4FrontTransition(PhasedLaw):
+    """PX4's front transition of the module docstring.
 
     Parameters
     ----------
     config : Px4Config.
-    aircraft : AircraftParams the autopilot is tuned for (mass, gravity).
+    aircraft : AircraftParams the autopilot is tuned for (its weight: the converged hover
+        thrust of PX4's estimator, MPC_USE_HTE).
     control_period : float, s.
-    airspeed_target : ``path`` or ``final`` (see ``airspeed_setpoint``).
+    thrust_full : float, N; normalized throttle 1.
+    final_altitude : float, m; the path's altitude at t_N, the fixed-wing target.
+    airspeed_target : ``path`` or ``final`` (path setpoints only).
     final_speed : float, m/s; VN of the path.
     """
 
-    def __init__(self, config, aircraft, control_period, airspeed_target="path",
-                 final_speed=15.0):
+    def __init__(self, config, aircraft, control_period, thrust_full=31.4, final_altitude=0.0,
+                 airspeed_target="path", final_speed=15.0):
+        if airspeed_target not in AIRSPEED_TARGETS:
+            raise ValueError(f"airspeed_target {airspeed_target!r}: one of {AIRSPEED_TARGETS}")
         self.config = config
-        self.control_period = float(control_period)
-        self.transition_start = config.transition_start
+        self.control_period = dt = float(control_period)
+        self.thrust_full = float(thrust_full)
+        self.final_altitude = float(final_altitude)
         self.airspeed_target = airspeed_target
         self.final_speed = float(final_speed)
-        weight = aircraft.mass * aircraft.gravity
-        dt = self.control_period
-        self.vertical = VerticalControl(config.vertical_gains(), weight, aircraft.gravity, dt)
+        self.path_setpoints = config.setpoints == "path"
+        self.transition_start = config.transition_start
+        self.vertical = VerticalControl(config.vertical_gains(), aircraft.mass * aircraft.gravity,
+                                        aircraft.gravity, dt)
         self.mc_pitch = PitchControl(config.multicopter_pitch_gains(), dt)
         self.fw_pitch = PitchControl(config.fixed_wing_pitch_gains(), dt)
-        self.energy = EnergyHold(config.energy_gains(), aircraft.mass, aircraft.gravity, dt)
-        self.tilt_rate = HOVER_PITCH / config.VT_F_TRANS_DUR      # [rad/s]
+        self.tecs = Px4Tecs(config.tecs_params(self.thrust_full), dt)
+        self.climb_filter = AlphaFilter(PX4_TRANSITION_CLIMB_TC)
+        self.tilt_rate = HOVER_PITCH / max(config.VT_F_TRANS_DUR, 0.1)    # [rad/s]
         self.reset()
 
-    def reset(self):
-        """Hover, before the transition command; every loop reset."""
-        self.phase = "hover"
-        self.phase_start = 0.0
-        self.event = ""
-        self.hold_altitude = 0.0
-        self.last_thrust = None
-        self.blend_from = 0.0
-        for loop in (self.vertical, self.mc_pitch, self.fw_pitch, self.energy):
+    def reset_loops(self):
+        for loop in (self.vertical, self.mc_pitch, self.fw_pitch):
             loop.reset()
+        self.tecs.initialized = False
+        self.last_thrust = None
+        self.last_climb_ff = None      # [m/s] the previous multicopter climb-rate feed-forward
+        self.hold_altitude = None      # [m] altitude the multicopter holds (hover, abort)
+        self.transition_tilt = 0.0     # [rad] tilt of the transition's attitude setpoint
+        self.transition_altitude = 0.0 # [m] altitude at the transition's start
+        self.blend_from = 0.0          # [N] multicopter thrust at the switch
+        self.airspeed_ramp = None      # [m/s] post-transition airspeed setpoint; None: done
 
     # -- phase logic ------------------------------------------------------------------
     def transition_pitch_setpoint(self, elapsed):
-        """Theta_sp [rad] at ``elapsed`` [s] into the transition."""
-        return max(HOVER_PITCH - self.tilt_rate * elapsed, self.config.FW_PSP_OFF * DEG)
+        """Theta_sp [rad] ``elapsed`` [s] into the transition, for a tilt setpoint that was
+        ``self.transition_tilt`` at the previous step (tailsitter.cpp:215-223)."""
+        if self.transition_tilt < HOVER_PITCH - self.config.FW_PSP_OFF * DEG:
+            self.transition_tilt = self.tilt_rate * elapsed
+        return HOVER_PITCH - self.transition_tilt
 
     def transition_complete(self, pitch, speed):
-        """PX4's completion test: tilt past 60 deg (Theta <= 30 deg) and airspeed
-        >= VT_ARSP_TRANS."""
-        return pitch <= PX4_FW_PITCH and speed >= self.config.VT_ARSP_TRANS
+        """PX4's completion test: pitch <= -1.05 rad in the hover frame and airspeed >=
+        VT_ARSP_TRANS."""
+        return pitch - HOVER_PITCH <= -1.05 and speed >= self.config.VT_ARSP_TRANS
 
     def transition_timed_out(self, elapsed):
-        """The quad-chute test: the transition has lasted longer than VT_TRANS_TIMEOUT
-        (``elapsed`` [s]; a timeout of 0 never fires)."""
+        """Quad-chute: the transition has lasted longer than VT_TRANS_TIMEOUT (0: never)."""
         timeout = self.config.VT_TRANS_TIMEOUT
         return timeout > 0.0 and elapsed > timeout
 
-    def _enter(self, phase, t, event):
-        self.phase, self.phase_start, self.event = phase, t, event
+    def altitude_lost(self, altitude):
+        """Quad-chute: VT_QC_T_ALT_LOSS below the transition's start (0: never)."""
+        limit = self.config.VT_QC_T_ALT_LOSS
+        return limit > 0.0 and self.transition_altitude - altitude > limit
 
-    def _update_phase(self, t, pitch, speed, altitude):
+    def update_phase(self, t, measured_state, ref):
+        altitude, climb, pitch = -measured_state[1], -measured_state[3], measured_state[4]
+        speed = airspeed(measured_state)
+        if self.hold_altitude is None:
+            self.hold_altitude = altitude
         if self.phase == "hover" and t >= self.transition_start:
-            self._enter("transition", t, "transition command")
+            self.enter("transition", t, "transition command")
+            self.climb_filter.reset(climb if self.last_climb_ff is None else self.last_climb_ff)
+            self.transition_altitude, self.transition_tilt = altitude, 0.0
         if self.phase == "transition":
             if self.transition_complete(pitch, speed):
-                self._enter("fixed_wing", t, "pitch and airspeed reached")
-                self.blend_from = self.last_thrust if self.last_thrust is not None else 0.0
+                self.enter("fixed_wing", t, "pitch and airspeed reached")
+                self.blend_from = 0.0 if self.last_thrust is None else self.last_thrust
+                self.airspeed_ramp = clamp(speed, self.config.FW_AIRSPD_MIN,
+                                           self.config.FW_AIRSPD_MAX)
+                self.tecs.initialized = False
             elif self.transition_timed_out(t - self.phase_start):
-                self._enter("abort", t, "VT_TRANS_TIMEOUT")
-                self.hold_altitude = altitude
+                self._quad_chute(t, altitude, "VT_TRANS_TIMEOUT")
+            elif self.altitude_lost(altitude):
+                self._quad_chute(t, altitude, "VT_QC_T_ALT_LOSS")
+        elif self.phase == "fixed_wing":
+            if t - self.phase_start < PX4_QC_ALT_LOSS_WINDOW and self.altitude_lost(altitude):
+                self._quad_chute(t, altitude, "VT_QC_T_ALT_LOSS")
+            elif self.back_transition_commanded(t):
+                self.enter("back_transition", t, "back-transition command")
 
-    # -- one step ---------------------------------------------------------------------
-    def step(self, t, measured_state, ref):
+    def _quad_chute(self, t, altitude, reason):
+        self.enter("abort", t, reason)
+        self.hold_altitude = altitude
+
+    # -- the phases -------------------------------------------------------------------
+    def _multicopter(self, measured_state, elapsed, pitch_sp, setpoints, planned_cos_tilt=1.0):
         _, z, _, z_dot, pitch, rate = measured_state
-        altitude, climb, speed = -z, -z_dot, airspeed(measured_state)
-        self._update_phase(t, pitch, speed, altitude)
-        elapsed = t - self.phase_start
-        if self.phase == "fixed_wing":
-            speed_sp, speed_rate_ff = airspeed_setpoint(self.airspeed_target, ref,
-                                                        self.final_speed)
-            tecs, unlimited, pitch_sp, climb_sp, _ = self.energy.step(
-                -ref.Z, -ref.Z_dot, speed_sp, speed_rate_ff, altitude, climb, speed)
-            if elapsed < PX4_THROTTLE_BLEND_DURATION:
-                share = elapsed / PX4_THROTTLE_BLEND_DURATION
-                thrust = share * tecs + (1.0 - share) * self.blend_from
-            else:
-                thrust = tecs
-            moment, rate_sp = self.fw_pitch.step(pitch_sp, pitch, rate)
-            trim = self.config.FW_THR_TRIM
-            parts = (("trim", trim, 0.0), ("energy", unlimited - trim, 0.0),
-                     ("limit", tecs - unlimited, 0.0), ("blend", thrust - tecs, 0.0),
-                     ("pitch", 0.0, moment))
-        else:
-            if self.phase == "abort":
-                altitude_sp, climb_ff, accel_ff = self.hold_altitude, 0.0, 0.0
-                pitch_sp = HOVER_PITCH
-            else:
-                altitude_sp, climb_ff, accel_ff = -ref.Z, -ref.Z_dot, -ref.Z_ddot
-                pitch_sp = (HOVER_PITCH if self.phase == "hover"
-                            else self.transition_pitch_setpoint(elapsed))
-            thrust, unlimited, climb_sp = self.vertical.step(altitude_sp, climb_ff, accel_ff,
-                                                             altitude, climb)
-            moment, rate_sp = self.mc_pitch.step(pitch_sp, pitch, rate)
-            hover = self.vertical.hover_thrust
-            parts = (("hover", hover, 0.0), ("vertical", unlimited - hover, 0.0),
-                     ("limit", thrust - unlimited, 0.0), ("pitch", 0.0, moment))
+        altitude_sp, climb_ff, accel_ff = setpoints
+        thrust, unlimited, climb_sp = self.vertical.step(altitude_sp, climb_ff, accel_ff, -z,
+                                                         -z_dot, planned_cos_tilt)
+        moment, rate_sp = self.mc_pitch.step(pitch_sp, pitch, rate)
+        self.last_climb_ff = climb_ff
+        hover = self.vertical.hover_thrust
+        parts = (("hover", hover, 0.0), ("vertical", unlimited - hover, 0.0),
+                 ("limit", thrust - unlimited, 0.0), ("pitch", 0.0, moment))
+        return self._command(thrust, moment, parts, pitch_sp, rate_sp, climb_sp,
+                             measured_state, elapsed)
+
+    def _command(self, thrust, moment, parts, pitch_sp, rate_sp, climb_sp, measured_state,
+                 elapsed):
         self.last_thrust = thrust
         return Command(thrust, moment, parts, self.phase,
-                       BaselineDetails(pitch_sp, rate_sp, climb_sp, speed, elapsed, self.event))
+                       BaselineDetails(pitch_sp, rate_sp, climb_sp, airspeed(measured_state),
+                                       elapsed, self.event))
+
+    @staticmethod
+    def _path(ref):
+        return -ref.Z, -ref.Z_dot, -ref.Z_ddot
+
+    def fly_hover(self, t, measured_state, ref, elapsed):
+        setpoints = self._path(ref) if self.path_setpoints else (self.hold_altitude, None, None)
+        return self._multicopter(measured_state, elapsed, HOVER_PITCH, setpoints)
+
+    def fly_transition(self, t, measured_state, ref, elapsed):
+        pitch_sp = self.transition_pitch_setpoint(elapsed)
+        if self.path_setpoints:
+            setpoints = self._path(ref)
+        else:
+            setpoints = (None, self.climb_filter.update(0.0, self.control_period), None)
+        return self._multicopter(measured_state, elapsed, pitch_sp, setpoints,
+                                 math.cos(self.config.FW_PSP_OFF * DEG))
+
+    def fly_abort(self, t, measured_state, ref, elapsed):
+        return self._multicopter(measured_state, elapsed, HOVER_PITCH,
+                                 (self.hold_altitude, 0.0, 0.0))
+
+    def fly_fixed_wing(self, t, measured_state, ref, elapsed):
+        c = self.config
+        _, z, _, z_dot, pitch, rate = measured_state
+        altitude, climb, speed = -z, -z_dot, airspeed(measured_state)
+        if self.path_setpoints:
+            speed_sp, speed_rate_ff = airspeed_setpoint(self.airspeed_target, ref,
+                                                        self.final_speed)
+            reference = (-ref.Z, -ref.Z_dot)
+        else:
+            speed_sp, speed_rate_ff, reference = c.FW_AIRSPD_TRIM, 0.0, None
+        if self.airspeed_ramp is not None:
+            self.airspeed_ramp += PX4_AIRSPEED_RAMP * self.control_period
+            if self.airspeed_ramp < speed_sp and speed < speed_sp:
+                speed_sp = max(self.airspeed_ramp, speed)
+            else:
+                self.airspeed_ramp = None
+        throttle, unlimited, tecs_pitch, climb_sp = self.tecs.step(
+            altitude, climb, speed, self.final_altitude, speed_sp, reference, speed_rate_ff)
+        pitch_sp = tecs_pitch + c.FW_PSP_OFF * DEG
+        moment, rate_sp = self.fw_pitch.step(pitch_sp, pitch, rate)
+        full = self.thrust_full
+        tecs = throttle * full
+        if elapsed < PX4_THROTTLE_BLEND_DURATION:
+            share = elapsed / PX4_THROTTLE_BLEND_DURATION
+            thrust = share * tecs + (1.0 - share) * self.blend_from
+        else:
+            thrust = tecs
+        trim = c.FW_THR_TRIM
+        parts = (("trim", trim, 0.0), ("energy", unlimited * full - trim, 0.0),
+                 ("limit", tecs - unlimited * full, 0.0), ("blend", thrust - tecs, 0.0),
+                 ("pitch", 0.0, moment))
+        return self._command(thrust, moment, parts, pitch_sp, rate_sp, climb_sp,
+                             measured_state, elapsed)

@@ -3,7 +3,10 @@
 A scenario file holds sections of keys (``path: {t_N: 5.0}``); every key it leaves out
 takes its schema default (``swqa-scenario keys`` lists them), and a key of
 ``design.aircraft`` takes the resolved value of the same key of ``aircraft`` (the
-controller's design model is the real aircraft unless a scenario says otherwise). A file
+controller's design model is the real aircraft unless a scenario says otherwise), and a
+key with presets takes the value of its section's ``preset`` (``controller.px4.preset:
+path``; a key the scenario sets wins over the preset; a resolved scenario sets every key,
+so changing its preset alone changes no other key). A file
 may start from another scenario with ``base: S2`` (a name or a path) and change a few
 keys. Overrides (``--set section.key=value``, ROS parameters, a campaign's varied keys)
 are applied on top, before the defaults are filled in.
@@ -33,7 +36,8 @@ from ..model.dynamics import LongitudinalModel
 from ..model.params import AircraftParams
 from ..model.sensors import SensorConfig
 from ..model.wind import WindConfig
-from ..schema import build, coerce, flatten, keys, param, section, suggest
+from ..schema import (build, coerce, flatten, from_default, keys, param, preset_value,
+                      section, suggest)
 from ..sim.config import SimulationConfig
 from .config_paths import resolve_scenario_path
 
@@ -110,7 +114,8 @@ class Scenario:
     def with_values(self, values, source="override"):
         """A new resolved Scenario with some flat keys ``values`` changed (coerced and
         checked as every key is, their origin ``source``), the others as they are: a key
-        that follows another (design.aircraft.*) keeps its resolved value."""
+        that follows another (design.aircraft.*) keeps its resolved value; a key that no
+        scenario set and whose section's preset changed takes the new preset's value."""
         known = scenario_keys()
         flat, sources = self.flat(), dict(self.sources)
         for name, value in values.items():
@@ -119,6 +124,10 @@ class Scenario:
                                      f"{suggest(name, known)}; swqa-scenario keys lists them")
             flat[name] = coerce(known[name], value, source)
             sources[name] = source
+        for name, key in known.items():
+            if (key.preset_key is not None and name not in values
+                    and from_default(sources.get(name, "default"))):
+                flat[name], sources[name] = preset_value(key, flat[key.preset_key])
         scenario = build(Scenario, flat, sources)
         object.__setattr__(scenario, "sources", sources)
         return scenario
@@ -274,12 +283,15 @@ def resolve(entries):
         given[name] = coerce(known[name], value, origin)
         sources[name] = origin
     values = {}
-    for name, key in known.items():       # plain keys first, then those that follow one
-        if name in given:
+    for name, key in known.items():       # plain keys first, then those of a preset,
+        if name in given:                 # then those that follow one
             values[name] = given[name]
-        elif key.follows is None:
+        elif key.follows is None and key.preset_key is None:
             values[name] = key.default
             sources[name] = "default"
+    for name, key in known.items():
+        if name not in values and key.preset_key is not None:
+            values[name], sources[name] = preset_value(key, values[key.preset_key])
     for name, key in known.items():
         if name not in values:
             values[name] = values[key.follows]
