@@ -110,27 +110,9 @@ def test_plant_models_fly_the_offline_numbers(graph, probe, name):
     assert np.max(np.abs(held - np.array([p.thrust for p in offline.periods]))) <= 1e-9
 
 
-@pytest.mark.parametrize("law", ["px4", "ardupilot"])
-@pytest.mark.parametrize("name", ["S1", "S2"])
-def test_baselines_fly_through_the_graph(graph, probe, law, name):
-    """Each autopilot-style baseline: lock-step equals offline, it does not fall, and its
-    phases are in the recorded status."""
-    from swqa_core.analysis.metrics import scenario_metrics
-    sc = load_scenario(name, overrides={"controller.law": law})
-    states, commands, statuses, plant = fly(graph, probe, sc)
-    offline = simulate(sc)
-    s, c = as_arrays(states, commands)
-    assert np.max(np.abs(s - offline.record.state)) <= 1e-9
-    assert np.max(np.abs(c[:, :2] - np.array([[o.thrust, o.moment] for o in offline.outputs]))) <= 1e-9
-    assert scenario_metrics(offline.record, sc)["no_fall"]
-    phases = [m.phase for m in sorted(statuses, key=lambda m: m.sequence)]
-    assert phases == [o.phase for o in offline.outputs]
-    assert set(phases) == {"hover", "transition", "fixed_wing"}
-    assert all(m.law == law for m in statuses)
-
-
 def test_a_baseline_reports_its_abort(graph, probe):
-    """PX4's quad-chute: a transition that times out goes back to hover, in the status."""
+    """PX4's quad-chute: a transition that times out goes back to hover, in the status.
+    (Every law and preset against offline: tests/test_baselines.py.)"""
     sc = load_scenario("S1", overrides={"controller.law": "px4",
                                         "controller.px4.VT_TRANS_TIMEOUT": 1.0})
     _, _, statuses, _ = fly(graph, probe, sc)

@@ -34,7 +34,7 @@ fixed_wing (FW_MODE)
     switch (FixedwingPositionControl.cpp:2535-2562). Pitch setpoint = TECS + FW_PSP_OFF
     (FixedwingPositionControl.cpp:2094-2102), rate = error / FW_P_TC, the fixed-wing rate
     loop. Thrust: TECS, blended from the last multicopter thrust over 1 s
-    (THROTTLE_BLENDING_DUR_S, vtol_type.cpp:136-145; for tail-sitters from PR #23033, v1.15).
+    (THROTTLE_BLENDING_DUR_S, vtol_type.cpp:51, 136-145; for tail-sitters from PR #23033, v1.15).
 abort (quad-chute)
     Back to hover: Theta_sp = 90 deg, the altitude where it happened held, MC loops.
 
@@ -65,7 +65,7 @@ SETPOINTS = ("autopilot", "path")
 
 # PITCH_THRESHOLD_AUTO_TRANSITION_TO_FW = -1.05 rad (-60 deg) in the hover frame (tailsitter.h:52)
 PX4_FW_PITCH = HOVER_PITCH - 1.05          # [rad] Theta at which the pitch condition holds
-PX4_THROTTLE_BLEND_DURATION = 1.0          # [s] THROTTLE_BLENDING_DUR_S (vtol_type.h)
+PX4_THROTTLE_BLEND_DURATION = 1.0          # [s] THROTTLE_BLENDING_DUR_S (vtol_type.cpp:51)
 PX4_TRANSITION_CLIMB_TC = 2.0              # [s] _vel_z_filter_time_const (FlightTaskTransition.hpp:64)
 PX4_QC_ALT_LOSS_WINDOW = 5.0               # [s] after the switch (vtol_type.cpp:301)
 PX4_AIRSPEED_RAMP = 2.0                    # [m/s^2] after the switch (FixedwingPositionControl.cpp:2553)
