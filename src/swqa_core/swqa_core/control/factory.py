@@ -13,6 +13,7 @@ does not set (``stock``: the autopilot's defaults, the default preset; ``path``:
 tuned set of docs/baselines.md); a key the scenario sets wins.
 """
 
+import functools
 from dataclasses import dataclass
 
 from ..errors import ParameterError
@@ -60,7 +61,16 @@ def variant_values(label):
 
 def final_altitude(scenario):
     """[m] The path's altitude -Z-bar(t_N) at its end: the baselines' fixed-wing target."""
-    return -scenario.reference_path().position(scenario.path.t_N)[1]
+    return _path_end_altitude(scenario.path, scenario.design.aircraft)
+
+
+@functools.lru_cache(maxsize=32)
+def _path_end_altitude(path_config, aircraft):
+    """-Z-bar(t_N) [m] of the path of ``path_config`` (computed once per path: the
+    position quadrature over 1000 cells costs about as much as a flight's start)."""
+    from ..design.reference import ReferencePath
+    from ..model.dynamics import LongitudinalModel
+    return -ReferencePath(LongitudinalModel(aircraft), path_config).position(path_config.t_N)[1]
 
 
 def make_controller(scenario, control_period=None, design=None):

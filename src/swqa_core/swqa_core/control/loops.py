@@ -124,7 +124,8 @@ class PitchControl:
         q_sp = clamp(K_a wrap(Theta_sp - Theta) + [dTheta_sp/dt], q_min, q_max)
 
     PX4's multicopter attitude loop (``MC_PITCH_P``, ``MC_PITCHRATE_MAX``,
-    mc_att_control/AttitudeControl) and both autopilots' fixed-wing loops (K_a = 1 / tau:
+    mc_att_control/AttitudeControl/AttitudeControl.cpp:55-109, on the pitch axis) and both
+    autopilots' fixed-wing loops (K_a = 1 / tau:
     ``FW_P_TC``, ``PTCH2SRV_TCONST``). Theta in rad, rates in rad/s.
     """
 
