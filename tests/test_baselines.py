@@ -424,6 +424,17 @@ def test_every_departure_of_a_preset_is_listed_in_the_docs():
                 f"{name}: a departure of a preset that docs/baselines.md does not list"
 
 
+@pytest.mark.parametrize("values,keys", [
+    ({"controller.px4.FW_AIRSPD_MIN": 16.0}, ("FW_AIRSPD_MIN", "FW_AIRSPD_TRIM")),
+    ({"controller.px4.MPC_THR_MIN": 40.0}, ("MPC_THR_MIN", "MPC_THR_MAX")),
+    ({"controller.ardupilot.PTCH_LIM_MIN_DEG": 30.0}, ("PTCH_LIM_MIN_DEG", "PTCH_LIM_MAX_DEG")),
+    ({"controller.ardupilot.THR_MAX": 40.0}, ("THR_MAX", "thrust_full")),
+])
+def test_inconsistent_baseline_keys_are_refused_naming_both(values, keys):
+    with pytest.raises(ParameterError, match=rf"{keys[0]} \(.*\) must be .*{keys[1]}"):
+        load_scenario("S2", overrides=values)
+
+
 def test_variant_labels():
     assert variant_values("px4:path") == {"controller.law": "px4",
                                           "controller.px4.preset": "path"}

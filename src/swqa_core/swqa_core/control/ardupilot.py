@@ -51,7 +51,7 @@ from .base import Command, PhasedLaw, airspeed
 from .fixed_wing import AIRSPEED_TARGETS, ApTecs, ApTecsParams, airspeed_setpoint
 from .loops import (DEG, HOVER_PITCH, BaselineDetails, PitchControl, PitchGains, RateGains,
                     ShapedAttitude, ShapingGains, SpeedRate, VerticalControl, VerticalGains,
-                    angle_boost, clamp, slew)
+                    angle_boost, clamp, ordered_keys, slew)
 
 __all__ = ["ArduPilotConfig", "ArduPilotTailsitterTransition", "AP_MAX_TILT",
            "AP_TIMEOUT_FACTOR", "PRESETS", "SETPOINTS"]
@@ -184,6 +184,12 @@ class ArduPilotConfig:
     THR_MAX: float = _p(31.4, "N", "highest fixed-wing thrust (ArduPilot: 100 %)", gt=0.0)
     THR_SLEWRATE: float = _p(100.0, "%/s", "fixed-wing throttle slew rate, of the full range; "
                              "0: none (ArduPilot default 100)", ge=0.0)
+
+    def __post_init__(self):
+        ordered_keys(self, "ardupilot", ("thrust_min", "thrust_max"), ("THR_MIN", "THR_MAX"),
+                     ("PTCH_LIM_MIN_DEG", "PTCH_LIM_MAX_DEG"), ("AIRSPEED_MIN", "AIRSPEED_MAX"))
+        ordered_keys(self, "ardupilot", ("AIRSPEED_MIN", "AIRSPEED_CRUISE"),
+                     ("AIRSPEED_CRUISE", "AIRSPEED_MAX"), strict=False)
 
     def transition_rate(self):
         """[deg/s] Q_TAILSIT_RAT_FW, or when never set (0) the rate Tailsitter::setup

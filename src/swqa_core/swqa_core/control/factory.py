@@ -17,7 +17,7 @@ import functools
 from dataclasses import dataclass
 
 from ..errors import ParameterError
-from ..schema import param, section
+from ..schema import ConstraintError, param, section
 from .ardupilot import ArduPilotConfig, ArduPilotTailsitterTransition
 from .fixed_wing import AIRSPEED_TARGETS
 from .px4 import Px4Config, Px4FrontTransition
@@ -46,6 +46,18 @@ class ControllerConfig:
     px4: Px4Config = section(Px4Config, "PX4 v1.15 front transition (control/px4.py)")
     ardupilot: ArduPilotConfig = section(ArduPilotConfig, "ArduPlane 4.6 forward "
                                          "transition (control/ardupilot.py)")
+
+    def __post_init__(self):
+        """The baselines' thrust limits [N] within the full thrust they normalize by."""
+        for law, names in (("px4", ("MPC_THR_MAX", "FW_THR_MAX", "FW_THR_TRIM")),
+                           ("ardupilot", ("thrust_max", "THR_MAX", "TRIM_THROTTLE"))):
+            for name in names:
+                value = getattr(getattr(self, law), name)
+                if value > self.thrust_full:
+                    key = f"controller.{law}.{name}"
+                    raise ConstraintError(f"{key} ({value:g} N) must be at most "
+                                          f"controller.thrust_full ({self.thrust_full:g} N)",
+                                          (key, "controller.thrust_full"))
 
 
 def variant_values(label):

@@ -16,11 +16,12 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 from ..model.dynamics import wrap_angle
+from ..schema import ConstraintError
 
 __all__ = ["PitchGains", "PitchControl", "RateGains", "RateControl", "VerticalGains",
            "VerticalControl", "AlphaFilter", "ShapedAttitude", "ShapingGains",
            "sqrt_controller", "input_shaping_angle", "angle_boost", "slew", "SpeedRate",
-           "clamp", "BaselineDetails", "HOVER_PITCH", "DEG"]
+           "clamp", "ordered_keys", "BaselineDetails", "HOVER_PITCH", "DEG"]
 
 DEG = math.pi / 180.0           # [rad] per degree
 HOVER_PITCH = math.pi / 2.0     # [rad] Theta of hover: the body axis vertical
@@ -40,6 +41,19 @@ class BaselineDetails(NamedTuple):
 def clamp(value, low, high):
     """``value`` limited to [low, high]."""
     return low if value < low else high if value > high else value
+
+
+def ordered_keys(config, law, *pairs, strict=True):
+    """The cross-key check of a baseline's section: each (low, high) pair of key names of
+    ``config`` must have low < high (``strict``) or low <= high; ConstraintError naming
+    both keys (``controller.<law>.<key>``) otherwise."""
+    for low, high in pairs:
+        a, b = getattr(config, low), getattr(config, high)
+        if not (a < b if strict else a <= b):
+            names = (f"controller.{law}.{low}", f"controller.{law}.{high}")
+            relation = "below" if strict else "at most"
+            raise ConstraintError(f"{names[0]} ({a:g}) must be {relation} {names[1]} ({b:g})",
+                                  names)
 
 
 def slew(value, previous, max_step):

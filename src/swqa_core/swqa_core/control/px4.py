@@ -55,7 +55,7 @@ from ..schema import param
 from .base import Command, PhasedLaw, airspeed
 from .fixed_wing import AIRSPEED_TARGETS, Px4Tecs, Px4TecsParams, airspeed_setpoint
 from .loops import (DEG, HOVER_PITCH, AlphaFilter, BaselineDetails, PitchControl, PitchGains,
-                    RateGains, VerticalControl, VerticalGains, clamp)
+                    RateGains, VerticalControl, VerticalGains, clamp, ordered_keys)
 
 __all__ = ["Px4Config", "Px4FrontTransition", "PX4_FW_PITCH", "PX4_THROTTLE_BLEND_DURATION",
            "PX4_TRANSITION_CLIMB_TC", "PRESETS", "SETPOINTS"]
@@ -186,6 +186,12 @@ class Px4Config:
                            gt=0.0)
     FW_THR_SLEW_MAX: float = _p(0.0, "1/s", "TECS throttle slew rate, full range per second; "
                                 "0: none (PX4 default 0)", ge=0.0)
+
+    def __post_init__(self):
+        ordered_keys(self, "px4", ("MPC_THR_MIN", "MPC_THR_MAX"), ("FW_THR_MIN", "FW_THR_MAX"),
+                     ("FW_P_LIM_MIN", "FW_P_LIM_MAX"), ("FW_AIRSPD_MIN", "FW_AIRSPD_MAX"))
+        ordered_keys(self, "px4", ("FW_AIRSPD_MIN", "FW_AIRSPD_TRIM"),
+                     ("FW_AIRSPD_TRIM", "FW_AIRSPD_MAX"), strict=False)
 
     def vertical_gains(self):
         return VerticalGains(self.MPC_Z_P, self.MPC_Z_VEL_P_ACC, self.MPC_Z_VEL_I_ACC,
