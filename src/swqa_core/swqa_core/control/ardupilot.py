@@ -78,7 +78,17 @@ def _rate_limit(value_deg_s):
 class ArduPilotConfig:
     """``controller.ardupilot``: ArduPilot parameter names and defaults (ArduPlane 4.6);
     SI where ArduPilot uses cm, centidegrees or normalized outputs (docs/baselines.md).
-    The ``preset`` gives every key a scenario leaves out."""
+    The ``preset`` gives every key a scenario leaves out.
+
+    The defaults are ArduPilot's (2024-08-27 files, the line of each in
+    docs/baselines.md): ArduPlane/tailsitter.cpp (Q_TAILSIT_*), quadplane.cpp
+    (Q_TRANSITION_MS), AC_AttitudeControl.cpp/.h (Q_A_*), AC_PosControl.cpp and
+    AC_WPNav.cpp (Q_P_*, Q_WP_*), AP_TECS.cpp (TECS_*), Parameters.cpp and config.h
+    (AIRSPEED_*, THR_*, TRIM_THROTTLE, PTCH_*). Thrust keys: ArduPilot's normalized
+    default x ``controller.thrust_full``, TRIM_THROTTLE the SWQA's level-flight thrust;
+    the rate loops (Q_A_RAT_PIT_*, PTCH_RATE_*) are sized from I_y; AIRSPEED_CRUISE is the
+    SWQA's cruise.
+    """
 
     preset: str = param("stock", "", "parameter set: stock (ArduPlane 4.6's defaults and its "
                         "own setpoints) or path (tuned to follow the reference path; "

@@ -79,7 +79,17 @@ def _p(default, unit, doc, path=None, **limits):
 @dataclass(frozen=True)
 class Px4Config:
     """``controller.px4``: PX4 parameter names and defaults (v1.15); N and N m where PX4
-    normalizes (docs/baselines.md). The ``preset`` gives every key a scenario leaves out."""
+    normalizes (docs/baselines.md). The ``preset`` gives every key a scenario leaves out.
+
+    The defaults are PX4's (v1.14.0 files, the line of each in docs/baselines.md):
+    vtol_att_control_params.c (VT_*), mc_pos_control_params.c (MPC_*),
+    mc_att_control_params.c (MC_PITCH_P, MC_PITCHRATE_MAX), fw_att_control_params.c
+    (FW_P_TC, FW_P_RMAX_*, FW_PSP_OFF), fw_rate_control_params.c (FW_AIRSPD_*),
+    fw_path_navigation_params.c (FW_T_*, FW_THR_*, FW_P_LIM_*); FW_T_THR_DAMPING and
+    FW_T_THR_INTEG are v1.15's. Thrust keys: PX4's normalized default x
+    ``controller.thrust_full``, FW_THR_TRIM the SWQA's level-flight thrust; the rate
+    loops (MC_PITCHRATE_*, MC_PR_INT_LIM, FW_PR_*) are sized from I_y.
+    """
 
     preset: str = param("stock", "", "parameter set: stock (PX4 v1.15's defaults and its own "
                         "setpoints) or path (tuned to follow the reference path; "
