@@ -16,7 +16,9 @@ transition (TRANSITION_FRONT_P1)
     acceleration, and a climb-rate setpoint that starts at the climb rate of the previous
     setpoint (the measured one when it had none) and decays to 0 through an AlphaFilter
     of tau = 2 s (FlightTaskTransition.hpp:64), every step u <- (1 - a) u, a = dt /
-    (tau + dt): after 2 s it is e^-1 of its start to 0.13 % at 200 Hz. The horizontal
+    (tau + dt): after 2 s it is e^-1 of its start to 0.13 % at 200 Hz (PX4 steps it at
+    its local-position rate with dt clamped to 0.01-0.1 s; here dt is the control
+    period, so the time constant stays 2 s). The horizontal
     acceleration it asks, tan(FW_PSP_OFF) g, tilts the collective's planned axis by
     FW_PSP_OFF (PositionControl.cpp:207-212). The thrust is the multicopter collective
     (tailsitter.cpp:236), with no compensation of the real tilt.
