@@ -27,6 +27,13 @@ def model(s1):
     return s1.model()
 
 
+@pytest.fixture(scope="session")
+def example_campaigns(tmp_path_factory):
+    """The shipped campaigns, flown once: {name: (result directory, wall time [s])}."""
+    from swqa_core.campaign.examples import run_examples
+    return run_examples(tmp_path_factory.mktemp("examples"))
+
+
 def _shm_files():
     """Fast DDS participant segments (fastrtps_<16 hex>, with their _el lock files). The
     port segments (fastrtps_port<N>, sem.fastrtps_port<N>_mutex) are left out: Fast DDS

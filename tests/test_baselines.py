@@ -281,7 +281,7 @@ def flights():
 def test_baseline_flies_without_falling(flights, law, name):
     sc, res = flights[law, name]
     metrics = scenario_metrics(res.record, sc)
-    assert metrics["no_fall"], {k: v for k, v in metrics.items() if k.startswith("no_fall")}
+    assert metrics["outcome"] == "success", metrics["criteria"]
     phases = [c.phase for c in res.outputs]
     assert phases[0] == "hover" and phases[-1] == "fixed_wing"
     first = {p: phases.index(p) for p in set(phases)}

@@ -19,7 +19,8 @@ from swqa_core.analysis.docblocks import stale_blocks
 from swqa_core.analysis.metrics import scenario_metrics
 from swqa_core.campaign.engine import METRICS
 from swqa_core.campaign.examples import EXAMPLES, blocks, run_examples
-from swqa_core.campaign.report import wilson_interval, write_report
+from swqa_core.campaign.report import (rank_correlation, upper_bound_no_events,
+                                       wilson_interval, write_report)
 from swqa_core.campaign.results import CampaignDirectory, campaign_flight_scenario
 from swqa_core.campaign.sampling import draw, plan_flights
 from swqa_core.campaign.spec import Distribution, campaign_from_mapping, load_campaign
@@ -156,29 +157,32 @@ def test_relative_values_and_vector_elements():
 
 # -- the examples: the engine against single runs, the docs ---------------------------
 @pytest.fixture(scope="module")
-def examples(tmp_path_factory):
-    return run_examples(tmp_path_factory.mktemp("examples"))
+def examples(example_campaigns):
+    return example_campaigns
 
 
 @pytest.mark.parametrize("name", EXAMPLES)
 def test_each_flight_equals_its_single_offline_run(examples, name):
     directory = examples[name][0]
     rows = CampaignDirectory(directory).table().to_pylist()
-    margins = [r["no_fall_altitude_margin"] for r in rows]
-    sample = sorted({0, 1, len(rows) - 1, int(np.argmin(margins))})
+    margins = [r["stall_margin"] for r in rows]
+    failed = [k for k, r in enumerate(rows) if r["outcome"] != "success"]
+    sample = sorted({0, 1, len(rows) - 1, int(np.argmin(margins)), *failed[:2]})
     for k in sample:
         sc = campaign_flight_scenario(directory, k)
         metrics = scenario_metrics(simulate(sc).record, sc)
         row = rows[k]
         assert row["flight"] == k and row["seed"] == sc.simulation.seed
         for key in METRICS:
-            if key not in metrics:
+            if key not in metrics or (isinstance(metrics[key], float) and
+                                      math.isnan(metrics[key])):
                 assert row[key] is None or math.isnan(row[key]), key
-            elif key == "no_fall":
+            elif key == "tracking_ok":
                 assert row[key] == metrics[key]
             else:
                 assert row[key] == pytest.approx(metrics[key], rel=1e-9, abs=1e-9), (k, key)
-        assert row["failure"].startswith("fell") != metrics["no_fall"]
+        assert row["outcome"] == metrics["outcome"]
+        assert row["criteria"] == ",".join(metrics["criteria"])
 
 
 def test_campaign_flight_scenario_is_the_flight(examples):
@@ -202,22 +206,89 @@ def test_campaign_doc_blocks_are_current(examples):
         assert (ROOT / "docs" / "figures" / figure).is_file(), figure
 
 
-def test_report_files_and_wilson_interval(examples, tmp_path):
+def test_wilson_interval_and_the_bound_without_events():
     # By hand: 8 of 10, z^2 = 3.841459: centre (0.8 + 0.192073)/1.384146 = 0.716740,
     # half 1.959964/1.384146 sqrt(0.016 + 0.009604) = 0.226578.
     lo, hi = wilson_interval(8, 10)
     assert (lo, hi) == pytest.approx((0.490162, 0.943318), abs=2e-6)
     assert wilson_interval(0, 5)[0] == 0.0 and wilson_interval(5, 5)[1] == 1.0
-    directory = examples["S2_stall_gust_grid"][0]
-    path, s = write_report(directory, prefix="check")
+    # 0 events in n: 1 - 0.05^(1/n); n = 200: 1 - exp(-2.995732 / 200) = 1 - 0.985133.
+    assert upper_bound_no_events(200) == pytest.approx(0.014867, abs=1e-6)
+    assert upper_bound_no_events(1) == pytest.approx(0.95)
+
+
+def test_rank_correlation_and_its_interval():
+    x = np.arange(20.0)
+    rho, lo, hi = rank_correlation(x, x ** 3)         # monotone: rho 1, interval at 1
+    assert rho == pytest.approx(1.0) and hi == pytest.approx(1.0)
+    # Nine adjacent pairs swapped: 18 of the 20 values one rank off, sum d^2 = 18, so
+    # rho = 1 - 6 * 18 / (20 * 399) = 0.986466; the interval is
+    # tanh(atanh(rho) -+ 1.959964 * 1.06 / sqrt(20 - 3)).
+    y = np.array([1, 3, 2, 5, 4, 7, 6, 9, 8, 10, 12, 11, 14, 13, 16, 15, 18, 17, 20, 19.0])
+    rho, lo, hi = rank_correlation(x, y)
+    half = 1.959963984540054 * 1.06 / math.sqrt(17)
+    assert rho == pytest.approx(1 - 6 * 18 / (20 * 399))
+    assert (lo, hi) == pytest.approx((math.tanh(math.atanh(rho) - half),
+                                      math.tanh(math.atanh(rho) + half)))
+    assert all(math.isnan(v) for v in rank_correlation(x, np.ones(20)))
+
+
+def test_report_of_a_campaign_with_failures(examples, tmp_path):
+    directory = examples["S2_real_turbulence_noise"][0]
+    path, s = write_report(directory, prefix="check", figures_dir=tmp_path)
     text = path.read_text()
-    k, n = s["no_fall"], s["flights"]
-    expect = wilson_interval(k, n)
-    assert f"{k}/{n} = {k / n:.1%}, Wilson 95 % interval {expect[0]:.1%} - {expect[1]:.1%}" in text
-    for figure in ("check_distributions.png", "check_bands.png", "check_scatter.png"):
-        assert (directory / figure).stat().st_size > 1000
+    table = CampaignDirectory(directory).table().to_pydict()
+    outcomes = table["outcome"]
+    n = len(outcomes)
+    for c in ("success", "incomplete", "lost_control", "fell"):
+        k = outcomes.count(c)
+        r = s["rates"][c]
+        assert (r["count"], r["n"]) == (k, n)
+        if k:
+            lo, hi = wilson_interval(k, n)
+            assert f"| {c} " in text and f"{lo:.1%} - {hi:.1%}" in text
+        else:
+            assert f"< {upper_bound_no_events(n):.1%}" in text
+    failed = [k for k, o in enumerate(outcomes) if o != "success"]
+    assert [f["flight"] for f in s["failed"]] == failed         # every one, in order
+    for k in failed:
+        assert f"| {k} " in text and table["reasons"][k] in text
+    broken = sum(1 for c in table["criteria"] if "stall" in c.split(","))
+    assert s["reasons"].get("stall", 0) == broken > 0
+    for figure in ("check_keys.png", "check_distributions.png", "check_bands.png",
+                   "check_scatter.png"):
+        assert (tmp_path / figure).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", figure
         assert figure in text
-    assert {"wind.gust.start", "wind.gust.amplitude[0]"} == set(s["influential"])
+    # The rates per bin add up to the campaign's, bin by bin of each key.
+    for key, rows in s["bins"].items():
+        assert sum(rates["success"]["n"] for _, rates in rows) == n, key
+        assert sum(rates["lost_control"]["count"] for _, rates in rows) == \
+            s["rates"]["lost_control"]["count"], key
+
+
+def test_refused_flights_are_counted_apart_and_in_no_rate(tmp_path):
+    """Design refused (mass 0.9 kg fails (IV.4)) and scenario refused (pitch_min above
+    pitch_max) flights stay in the table as refused and out of every rate."""
+    from swqa_core.campaign.parallel import run_campaign
+    from swqa_core.campaign.report import summary
+    spec = campaign_from_mapping({
+        "name": "refusals", "base": "S2", "overrides": {"simulation.duration": 1.0},
+        "flights": 2, "seed": 3,
+        "vary": {"design.aircraft.mass": {"grid": [0.9, 1.6]},
+                 "outcome.pitch_min": {"grid": [-45.0, 150.0]}}})
+    run_campaign(spec, tmp_path / "r", progress=False)
+    table = CampaignDirectory(tmp_path / "r").table().to_pydict()
+    assert table["outcome"].count("refused") == 6
+    design = [k for k, m in enumerate(table["design.aircraft.mass"]) if m == 0.9]
+    assert all(table["reasons"][k].startswith(("design refused", "scenario refused"))
+               for k in design)
+    s = summary(tmp_path / "r")
+    assert (s["flights"], s["flown"], s["refused"]) == (8, 2, 6)
+    assert all(r["n"] == 2 for r in s["rates"].values())
+    assert sum(r["count"] for r in s["rates"].values()) == 2
+    assert s["refusals"] == {"design refused": 2, "scenario refused": 4}
+    path, _ = write_report(tmp_path / "r")
+    assert "refused before flying: 6" in path.read_text()
 
 
 # -- processes: Dask = in-process, resume after a kill, no worker survives -------------

@@ -2,14 +2,16 @@
 graph flies the same numbers, and docs/baselines.md is current."""
 
 import json
-import math
+import re
 import os
 import subprocess
 from pathlib import Path
 
 import pytest
 
+from metric_checks import metric_differences
 from swqa_core.analysis.comparison import blocks, compare, sensitivity
+from swqa_core.analysis.outcome import JUDGING_HORIZON
 from swqa_core.analysis.docblocks import stale_blocks
 from swqa_core.analysis.transition import transition_metrics
 from swqa_core.scenario import load_scenario
@@ -33,13 +35,11 @@ def test_table_metrics_are_the_offline_flights(tmp_path):
     assert sorted(table) == ["S1/lq", "S1/px4", "S2_gust/lq", "S2_gust/px4"]
     for key, metrics in table.items():
         name, law = key.split("/")
-        sc = load_scenario(name, overrides={"controller.law": law})
+        sc = load_scenario(name, overrides={"controller.law": law,
+                                            "simulation.duration": JUDGING_HORIZON})
         expected = transition_metrics(simulate(sc).record, sc)
-        for k, v in expected.items():
-            if isinstance(v, float) and math.isnan(v):
-                assert metrics[k] is None or math.isnan(metrics[k]), (key, k)
-            else:
-                assert metrics[k] == pytest.approx(v, rel=1e-12, abs=1e-12), (key, k)
+        assert metric_differences(metrics, expected, 1e-12) == [], key
+        assert re.search(rf"\| {name} +\| {law} +\| {expected['outcome']} +\|", proc.stdout)
     for name in ("S1", "S2_gust"):
         assert (tmp_path / f"compare_{name}.png").stat().st_size > 10_000
     assert "| S1       | px4" in proc.stdout

@@ -122,7 +122,7 @@ def test_baselines_fly_through_the_graph(graph, probe, law, name):
     s, c = as_arrays(states, commands)
     assert np.max(np.abs(s - offline.record.state)) <= 1e-9
     assert np.max(np.abs(c[:, :2] - np.array([[o.thrust, o.moment] for o in offline.outputs]))) <= 1e-9
-    assert scenario_metrics(offline.record, sc)["no_fall"]
+    assert scenario_metrics(offline.record, sc)["outcome"] == "success"
     phases = [m.phase for m in sorted(statuses, key=lambda m: m.sequence)]
     assert phases == [o.phase for o in offline.outputs]
     assert set(phases) == {"hover", "transition", "fixed_wing"}

@@ -316,7 +316,12 @@ def test_new_scenarios_fly_to_the_end(flights, name):
     assert r.state.shape == (sc.simulation.control_steps + 1, 6)
     assert np.all(np.isfinite(r.state)) and np.all(np.isfinite(res.measured))
     m = scenario_metrics(r, sc)
-    assert all(math.isfinite(v) for v in m.values())
+    assert m["outcome"] == "success" and math.isnan(m["diverged_at"])
+    # NaN means "not crossed" for the criteria's crossing times and "no ground" for its
+    # margin; every other number is finite.
+    numbers = {k: v for k, v in m.items() if isinstance(v, float)
+               and not k.endswith("_at") and k != "ground_margin"}
+    assert all(math.isfinite(v) for v in numbers.values()), numbers
     assert m["duration"] == sc.simulation.duration
 
 

@@ -20,7 +20,7 @@ def runs():
 
 def test_s1_flies_the_take_off(runs):
     _, res, m = runs["S1"]
-    assert m["no_fall"]
+    assert m["outcome"] == "success" and m["criteria"] == () and m["tracking_ok"]
     assert abs(m["alpha_min_after_0_5s_deg"]) <= 10 and abs(m["alpha_max_after_0_5s_deg"]) <= 10
     assert 0 < m["alpha_min_after_0_5s_deg"]   # a positive angle of attack, as asked
     assert abs(m["final_speed"] - 15.0) <= 0.1
@@ -36,6 +36,24 @@ def test_metrics_by_hand(runs):
               for i in range(len(t) - 1)) / 5.0
     assert m["iae_y"] == pytest.approx(iae, rel=1e-12)
     assert m["final_speed"] == pytest.approx(np.hypot(*res.record.state[-1, 2:4]))
+
+
+@pytest.mark.parametrize("name", ["S1", "S2", "S3"])
+def test_the_paper_scenarios_succeed(runs, name):
+    """Level flight is reached, and held, inside the paper's 5 s (docs/outcomes.md)."""
+    m = runs[name][2]
+    assert m["outcome"] == "success", m["criteria"]
+    assert 4.0 < m["time_to_level"] < 5.0 - runs[name][0].outcome.level_dwell
+
+
+def test_iae_integrates_over_the_path_only(runs):
+    """Flown on past t_N with the reference held level, IAE (V.7) stays bit for bit."""
+    sc, _, m = runs["S2"]
+    longer = sc.with_values({"simulation.duration": 10.0})
+    again = scenario_metrics(simulate(longer).record, longer)
+    for key in ("iae_y", "iae_dy", "iae_y_l1", "iae_dy_l1"):
+        assert again[key] == m[key]
+    assert again["outcome"] == "success" and again["level_margin"] > m["level_margin"]
 
 
 def test_disturbance_raises_the_error(runs):

@@ -52,7 +52,9 @@ def test_every_key_has_a_type_unit_and_description():
     ("filter.enabled", "yes please", "filter.enabled.*must be true or false"),
     ("filter.rho_x", "0", "filter.rho_x"),
     ("disturbance.type", "gust", "disturbance.type = 'gust'.*valid: none, paper, step, sine"),
-    ("no_fall.altitude_tolerance", "-1", "no_fall.altitude_tolerance"),
+    ("tracking.altitude_tolerance", "-1", "tracking.altitude_tolerance"),
+    ("outcome.altitude_loss_max", "0", r"outcome.altitude_loss_max = 0.*must be > 0"),
+    ("outcome.start_height", "-2", "outcome.start_height.*must be > 0"),
     ("aircraft.masss", "1.0", "unknown scenario key aircraft.masss.*did you mean aircraft.mass"),
 ])
 def test_invalid_value_names_the_key_and_its_origin(key, value, match):
@@ -65,6 +67,8 @@ def test_invalid_value_names_the_key_and_its_origin(key, value, match):
      r"whole multiple of simulation.control_rate \(300\) \(.*control_rate from override"),
     ({"actuators.thrust_min": 10.0, "actuators.thrust_max": 5.0}, "thrust_min"),
     ({"design.abar": "paper", "design.check_model": "jacobian"}, "one model"),
+    ({"outcome.pitch_min": 100.0, "outcome.pitch_max": 90.0}, "outcome.pitch_min"),
+    ({"outcome.level_alpha_min": 12.0}, "outcome.level_alpha_min"),
 ])
 def test_cross_key_checks_name_their_keys(changes, match):
     with pytest.raises(ParameterError, match=match):
@@ -143,3 +147,18 @@ def test_swqa_scenario_show_and_params(tmp_path):
     bad = subprocess.run([exe, "show", "S2", "--set", "path.t_N=0"], capture_output=True,
                          text=True)
     assert bad.returncode == 2 and "path.t_N = 0" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_the_former_no_fall_keys_are_read_as_tracking_keys(tmp_path):
+    """Bags and files of the former layout store no_fall.*: they read as tracking.*, and
+    the origin says so."""
+    stored = {"no_fall": {"altitude_tolerance": 0.3, "sink_rate_tolerance": 0.7}}
+    sc = load_scenario(stored)
+    assert (sc.tracking.altitude_tolerance, sc.tracking.sink_rate_tolerance) == (0.3, 0.7)
+    assert "as no_fall.altitude_tolerance" in sc.sources["tracking.altitude_tolerance"]
+    file = tmp_path / "old.yaml"
+    file.write_text("base: S2\nno_fall:\n  altitude_tolerance: 0.4\n")
+    assert load_scenario(file).tracking.altitude_tolerance == 0.4
+    with pytest.raises(ParameterError, match=r"tracking.altitude_tolerance = -1.*old.yaml:3"):
+        file.write_text("base: S2\nno_fall:\n  altitude_tolerance: -1\n")
+        load_scenario(file)

@@ -12,6 +12,7 @@ import pytest
 import yaml
 
 from graph_helpers import wait_for_output
+from metric_checks import metric_differences
 from swqa_core.analysis.metrics import scenario_metrics
 from swqa_core.scenario import load_scenario
 from swqa_core.sim.simulate import simulate
@@ -44,8 +45,8 @@ def test_runner_summary_equals_offline(tmp_path, name, sets):
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     offline = offline_metrics(load_scenario(name, sets=sets))
     assert summary["metrics"].keys() == offline.keys()
-    for key, value in offline.items():
-        assert summary["metrics"][key] == pytest.approx(value, rel=1e-12, abs=1e-12), key
+    assert metric_differences(summary["metrics"], offline, 1e-12) == []
+    assert summary["metrics"]["outcome"] == "success" and "outcome: success" in proc.stdout
     assert summary["counts"] == {**{t: 1001 for t in TICK_TOPICS},
                                  "/swqa/controller/status": 1001, "/swqa/scenario": 3}
     assert not summary["failures"] and "OK" in proc.stdout
@@ -67,18 +68,39 @@ def test_runner_flies_the_real_aircraft_of_the_override(tmp_path):
 
 
 def test_runner_refuses_a_design_that_fails_its_check(tmp_path):
+    """Refused before flying: exit 2, the reason, no node started and no bag."""
     proc, _ = run(tmp_path, "S1", "--bag", "light", "--set", "aircraft.mass=0.9")
-    assert proc.returncode == 1
+    assert proc.returncode == 2
+    assert "refused before flying" in proc.stderr
     assert "stability condition (IV.4) fails for k=1" in proc.stderr
+    assert not (tmp_path / "light").exists() and "ROS_DOMAIN_ID" not in proc.stdout
 
 
-def test_runner_fails_on_a_fall(tmp_path):
-    """A disturbance far beyond the design pulls the aircraft down: exit 1 with the reason."""
-    proc, summary = run(tmp_path, "S3", "--bag", "fall", "--set",
-                        "disturbance.amplitude=[0.0, 12.0]")
-    assert proc.returncode == 1
-    assert "fell" in proc.stderr and summary["metrics"]["no_fall"] is False
+def test_runner_exits_with_the_outcome_of_a_fall(tmp_path):
+    """The open-loop trim law tumbles and falls in S1: a sound run, exit 8 (fell), the
+    broken criteria and where they were crossed in the summary."""
+    proc, summary = run(tmp_path, "S1", "--bag", "fall", "--set", "controller.law=trim")
+    assert proc.returncode == 8, proc.stdout[-2000:] + proc.stderr[-2000:]
+    m = summary["metrics"]
+    assert m["outcome"] == "fell" and m["criteria"][0] == "altitude_loss"
+    assert not summary["failures"] and "run OK; the flight's outcome: fell" in proc.stdout
+    assert f"altitude_loss {m['altitude_loss_margin']:+.3f} m < at " in proc.stdout
     assert "paper" not in proc.stdout.split("== ", 1)[1]           # not a paper flight
+
+
+@pytest.mark.parametrize("name,sets", [
+    ("S2_real", []),
+    ("S2", ["controller.law=px4", "simulation.duration=10.0"])])
+def test_graph_and_offline_give_the_same_outcome(tmp_path, name, sets):
+    """The outcome, every criterion's margin and crossing time, from the bag through the
+    graph and offline: equal to 1e-9 (the paper's law on every plant model; a baseline)."""
+    proc, summary = run(tmp_path, name, "--bag", "o", *sum((["--set", s] for s in sets), []))
+    assert proc.returncode in (0, 6, 7, 8) and not summary["failures"], proc.stderr[-2000:]
+    offline = offline_metrics(load_scenario(name, sets=sets))
+    judged = {k: v for k, v in offline.items() if k.endswith(("_margin", "_at")) or k in (
+        "outcome", "criteria", "time_to_level", "tracking_ok")}
+    assert len(judged) >= 16
+    assert metric_differences(summary["metrics"], judged, 1e-9) == []
 
 
 @pytest.mark.parametrize("args,message", [
@@ -111,14 +133,14 @@ def test_runner_flies_a_swapped_controller(tmp_path):
                        + ' "$@"\n')
     os.chmod(wrapper, 0o755)
     proc, summary = run(tmp_path, "S1", "--bag", "open_loop", "--controller", str(wrapper))
-    assert proc.returncode == 1 and "fell" in proc.stderr, proc.stdout[-2000:]
+    assert proc.returncode == 8 and "outcome: fell" in proc.stdout, proc.stdout[-2000:]
     sc = load_scenario("S1")
     path = sc.reference_path()
     law = sc.controller_design(path).control_law(1.0 / sc.simulation.control_rate)
     law.gain = np.zeros((2, 6))          # the design with F = 0 (the filter is off in S1)
     offline = scenario_metrics(simulate(sc, path=path, law=law).record, sc)
-    for key, value in offline.items():
-        assert summary["metrics"][key] == pytest.approx(value, rel=1e-12, abs=1e-12), key
+    assert offline["outcome"] == "fell"
+    assert metric_differences(summary["metrics"], offline, 1e-12) == []
     assert summary["plant"]["rejected"] == 0
     assert summary["counts"] == {**{t: 1001 for t in TICK_TOPICS}, "/swqa/scenario": 2}
 
@@ -176,8 +198,9 @@ def test_a_campaign_flight_flies_again_through_the_graph(tmp_path):
     proc, summary = run(tmp_path, "--from-campaign", str(out), "--flight", "1", "--bag", "k1")
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     common = [k for k in summary["metrics"] if k in row and isinstance(row[k], (int, float))]
-    assert {"iae_y", "iae_dy", "no_fall_altitude_margin", "final_speed"} <= set(common)
-    for key in common:
-        assert summary["metrics"][key] == pytest.approx(row[key], rel=1e-9, abs=1e-9), key
+    assert {"iae_y", "iae_dy", "altitude_loss_margin", "level_margin", "final_speed"} <= \
+        set(common)
+    assert summary["metrics"]["outcome"] == row["outcome"]
+    assert metric_differences(summary["metrics"], {k: row[k] for k in common}, 1e-9) == []
     assert summary["metrics"]["max_thrust_over_weight"] != pytest.approx(
         offline_metrics(load_scenario("S2"))["max_thrust_over_weight"])   # mass varied

@@ -4,6 +4,9 @@
 # (docs/campaigns.md).
 description: "S2 with the plant's mass, I_y and C_L1 drawn uniformly within +-10 % (design unchanged)."
 base: S2
+# 10 s: the path ends at t_N = 5 s; the next 5 s of level flight let a slower flight
+# reach and hold level flight before it is judged (docs/outcomes.md).
+overrides: {simulation.duration: 10.0}
 flights: 200
 seed: 1
 chunk: 200

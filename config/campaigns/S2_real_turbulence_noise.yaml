@@ -3,6 +3,9 @@
 # turbulence intensities and the sensor noise levels drawn within +-50 % (Monte Carlo).
 description: "S2_real: a new turbulence and noise realisation per flight; sigma_u, sigma_w and the sensor noise within +-50 %."
 base: S2_real
+# 10 s: the path ends at t_N = 5 s; the next 5 s of level flight let a slower flight
+# reach and hold level flight before it is judged (docs/outcomes.md).
+overrides: {simulation.duration: 10.0}
 flights: 200
 seed: 3
 chunk: 200

@@ -4,7 +4,7 @@
                  [--graph] [--out DIR] [--update-doc docs/baselines.md]
 
 Flies every law over every scenario offline (swqa_core.analysis.comparison) and writes,
-in ``--out``: ``comparison.md`` (the controller-neutral metrics: no fall, altitude lost,
+in ``--out``: ``comparison.md`` (the controller-neutral metrics: the outcome, altitude lost,
 max |alpha| and time above alpha0, time to 15 m/s in level flight and the X used, the
 thrust integral, max F/W, min F, final V and Gamma), ``comparison.json`` and one figure
 per scenario with the laws overlaid. ``--graph`` flies each pair through the ROS graph
@@ -29,6 +29,16 @@ from swqa_core.errors import SwqaError
 __all__ = ["main", "graph_differences"]
 
 
+def _difference(graph, offline):
+    """|graph - offline| of one metric; a class or a list of criteria: 0 when equal, else
+    inf; NaN on both sides (a flight that never reached level flight) is 0."""
+    if isinstance(offline, (str, tuple, list, bool)):
+        return 0.0 if graph == offline else math.inf
+    if math.isnan(offline) and math.isnan(graph):
+        return 0.0
+    return abs(float(graph) - float(offline))
+
+
 def graph_differences(results, out, say=print):
     """Fly each (law, scenario) of ``results`` through the graph; {(law, name): largest
     |graph - offline| over the metrics, or the run's failures}."""
@@ -44,9 +54,7 @@ def graph_differences(results, out, say=print):
         except (ValueError, OSError) as exc:
             diffs[(law, name)] = f"no flight: {exc}"
             continue
-        worst = max((abs(float(graph[k]) - float(offline[k])) for k in offline
-                     if not (isinstance(offline[k], float) and math.isnan(offline[k]))),
-                    default=0.0)
+        worst = max((_difference(graph[k], offline[k]) for k in offline), default=0.0)
         diffs[(law, name)] = worst
         say(f"  {name:14s} {law:10s} graph vs offline: max |diff| {worst:.3g}"
             + ("" if not run.failures else f"  (run: {run.failures[0].splitlines()[0]})"))

@@ -4,8 +4,11 @@
 
 The link is the measured state's, from the plant to the controller: one-way delays of 0,
 5, 10, 20 and 40 ms (at 200 Hz, 0 to 8 control periods) and losses of 0, 1 and 5 %, for
-S2 and S2_real (whose sensors add their own one-period delay). No-fall verdict and IAE of
-each flight.
+S2 and S2_real (whose sensors add their own one-period delay). The outcome (success,
+incomplete, lost_control, fell: docs/outcomes.md) and the IAE of each flight; a delay is
+tolerated when the flight succeeds at it and at every shorter one. Every flight lasts
+JUDGING_HORIZON (10 s: the path, then 5 s of level flight), so a delay that slows the
+response is judged on whether the flight reaches level flight, not on the path's 5 s.
 
 Offline (always; deterministic, docs/latency.md's checked blocks), two models of a delay
 of k control periods, at every whole period up to 40 ms (and the largest delay each
@@ -40,6 +43,7 @@ import numpy as np
 
 from swqa_core.analysis.docblocks import markdown_table, print_blocks, update_blocks
 from swqa_core.analysis.metrics import scenario_metrics
+from swqa_core.analysis.outcome import JUDGING_HORIZON
 from swqa_core.control.base import Command
 from swqa_core.control.factory import make_controller
 from swqa_core.scenario import load_scenario
@@ -82,12 +86,11 @@ def offline():
     whole control period up to the longest of DELAYS."""
     rows = []
     for name in SCENARIOS:
-        base = load_scenario(name)
+        base = load_scenario(name, {"simulation.duration": JUDGING_HORIZON})
         rate, steps = base.simulation.control_rate, base.simulation.control_steps
         for k in range(int(max(DELAYS) * rate + 1e-9) + 1):
             delay = k / rate
-            sc = load_scenario(name, overrides={
-                "sensors.delay_ticks": base.sensors.delay_ticks + k})
+            sc = base.with_values({"sensors.delay_ticks": base.sensors.delay_ticks + k})
             rows.append(dict(scenario=name, delay=delay, loss=0.0, ticks=k, model="stale",
                              metrics=scenario_metrics(simulate(sc).record, sc)))
             for loss in LOSSES:
@@ -102,14 +105,15 @@ def offline():
 
 
 def _verdict(m):
-    return "yes" if m["no_fall"] else "NO"
+    """The flight's outcome (analysis.outcome): success, incomplete, lost_control, fell."""
+    return m["outcome"]
 
 
 def _tolerance(rows, name, model, loss):
-    """(the largest delay [s] with no fall at it and at every shorter one, or None; the
-    shortest delay with a fall, or None)."""
+    """(the largest delay [s] with a success at it and at every shorter one, or None; the
+    shortest delay without success, or None)."""
     pick = [r for r in rows if (r["scenario"], r["model"], r["loss"]) == (name, model, loss)]
-    falls = [r["delay"] for r in pick if not r["metrics"]["no_fall"]]
+    falls = [r["delay"] for r in pick if r["metrics"]["outcome"] != "success"]
     first = min(falls, default=None)
     return max((r["delay"] for r in pick if first is None or r["delay"] < first),
                default=None), first
@@ -126,8 +130,8 @@ def _metrics(rows, name, model, loss, delay):
 
 def _reach(tolerated, first):
     if tolerated is None:
-        return "falls even without delay"
-    return f"no fall up to {_ms(tolerated)}" if tolerated else f"falls at {_ms(first)}"
+        return "fails even without delay"
+    return f"success up to {_ms(tolerated)}" if tolerated else f"fails at {_ms(first)}"
 
 
 def _findings(rows):
@@ -162,8 +166,8 @@ def offline_blocks(rows):
     listed = [r for r in rows if any(abs(r["delay"] - d) < 1e-12 for d in DELAYS)]
     stale = [[r["scenario"], f"{r['delay'] * 1e3:g}", f"{r['ticks']}", _verdict(r["metrics"]),
               f"{r['metrics']['iae_y']:.4f}", f"{r['metrics']['iae_dy']:.4f}",
-              f"{r['metrics']['no_fall_altitude_margin']:+.3f}",
-              f"{r['metrics']['no_fall_climb_rate_margin']:+.3f}"]
+              f"{r['metrics']['altitude_loss_margin']:+.3f}",
+              f"{r['metrics']['pitch_rate_margin']:+.1f}"]
              for r in listed if r["model"] == "stale"]
     late = {}
     for r in listed:
@@ -175,12 +179,12 @@ def offline_blocks(rows):
     return {
         "latency_findings": _findings(rows),
         "latency_tolerance": markdown_table(
-            ["scenario", "model", "loss [%]", "no fall up to", "first fall at"], tolerance),
+            ["scenario", "model", "loss [%]", "success up to", "first failure at"], tolerance),
         "latency_stale": markdown_table(
-            headers + ["no fall", "IAE y [m]", "IAE dy [m/s]", "altitude margin [m]",
-                       "sink-rate margin [m/s]"], stale),
+            headers + ["outcome", "IAE y [m]", "IAE dy [m/s]", "altitude-loss margin [m]",
+                       "pitch-rate margin [deg/s]"], stale),
         "latency_late": markdown_table(
-            headers + [f"loss {p * 100:g} %: no fall, IAE y / dy" for p in LOSSES],
+            headers + [f"loss {p * 100:g} %: outcome, IAE y / dy" for p in LOSSES],
             [[name, f"{delay * 1e3:g}", f"{k}", *cells]
              for (name, delay, k), cells in late.items()]),
     }
@@ -193,7 +197,7 @@ def realtime(say=print):
 
     rows = []
     for name in SCENARIOS:
-        sc = load_scenario(name)
+        sc = load_scenario(name, {"simulation.duration": JUDGING_HORIZON})
         for delay in DELAYS:
             for loss in LOSSES:
                 links = parse_links([f"measured:delay={delay},loss={loss}"], realtime=True)
@@ -219,8 +223,9 @@ def _machine():
 
 
 def _other_failure(result):
-    """A run's first failure other than a fall, short (a bag's temporary path cut)."""
-    other = [f for f in result.failures if "fell" not in f]
+    """A run's first failure (the run's own, not the flight's outcome), short (a bag's
+    temporary path cut)."""
+    other = list(result.failures)
     return re.sub(r"^bag \S+: ", "", other[0].splitlines()[0])[:64] if other else "-"
 
 
@@ -234,7 +239,7 @@ def _agreement(rows, offline_rows):
             if m is None or (model == "stale" and r["loss"]):
                 continue
             ref = _metrics(offline_rows, r["scenario"], model, r["loss"], r["delay"])
-            if m["no_fall"] and ref["no_fall"]:
+            if m["outcome"] == ref["outcome"] == "success":
                 gaps[model].append(abs(m["iae_y"] - ref["iae_y"]))
     return ("Where both kept flying, real-time IAE y differs from the late-command model by "
             f"at most {max(gaps['late'], default=math.nan):.4f} m ({len(gaps['late'])} "
@@ -261,23 +266,23 @@ def realtime_block(rows, offline_rows, started, elapsed, load):
             f"{load:.2f} at the start): {len(rows)} real-time flights in {elapsed / 60:.1f} "
             f"min, with `swqa-latency --realtime`. {_agreement(rows, offline_rows)}",
             ""] + markdown_table(
-        ["scenario", "delay [ms]", "loss [%]", "no fall", "IAE y [m]", "IAE dy [m/s]",
+        ["scenario", "delay [ms]", "loss [%]", "outcome", "IAE y [m]", "IAE dy [m/s]",
          "late periods", "states lost", "relay delay p50 [ms]", "p99 [ms]",
          "other failure"], table)
 
 
-def _margin(metrics, criterion):
-    """The no-fall criterion's smallest margin as a fraction of its tolerance: 1 is no
-    altitude lost and no sink, 0 the limit, below 0 a fall."""
-    return min(metrics["no_fall_altitude_margin"] / criterion.altitude_tolerance,
-               metrics["no_fall_climb_rate_margin"] / criterion.sink_rate_tolerance,
-               metrics["no_fall_start_altitude_margin"] / criterion.altitude_tolerance)
+def _margin(metrics, limits):
+    """The smallest margin of the fell and lost-control criteria as a fraction of its
+    limit (unitless, so they compare): 1 is nothing used up, 0 the limit, below 0 broken."""
+    return min(metrics["altitude_loss_margin"] / limits.altitude_loss_max,
+               metrics["pitch_rate_margin"] / limits.pitch_rate_max,
+               metrics["stall_margin"] / limits.stall_time_max)
 
 
 def figure(rows, path, measured=None):
-    """IAE of y and the no-fall margin against the one-way delay, per scenario: the
-    offline models (lines) and the real-time flights ``measured`` (squares); a hollow
-    marker is a fall."""
+    """IAE of y and the smallest margin (``_margin``) against the one-way delay, per
+    scenario: the offline models (lines) and the real-time flights ``measured``
+    (squares); a hollow marker is a flight that did not succeed."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -285,7 +290,7 @@ def figure(rows, path, measured=None):
     colors = dict(zip(LOSSES, ("black", "tab:blue", "tab:red")))
     fig, axes = plt.subplots(2, len(SCENARIOS), figsize=(12, 7), sharex=True)
     for col, name in enumerate(SCENARIOS):
-        criterion = load_scenario(name).no_fall
+        criterion = load_scenario(name).outcome
         iae_ax, margin_ax = axes[0, col], axes[1, col]
         series = [("stale", 0.0, "--", "stale state (= lock-step link), loss 0")]
         series += [("late", p, "-", f"late command, loss {p * 100:g} %") for p in LOSSES]
@@ -293,7 +298,7 @@ def figure(rows, path, measured=None):
             pick = [r for r in rows if (r["scenario"], r["model"], r["loss"]) == (
                 name, model, loss)]
             x = np.array([r["delay"] * 1e3 for r in pick])
-            ok = np.array([r["metrics"]["no_fall"] for r in pick], dtype=bool)
+            ok = np.array([r["metrics"]["outcome"] == "success" for r in pick], dtype=bool)
             for ax, y in ((iae_ax, [r["metrics"]["iae_y"] for r in pick]),
                           (margin_ax, [_margin(r["metrics"], criterion) for r in pick])):
                 y = np.array(y)
@@ -303,7 +308,7 @@ def figure(rows, path, measured=None):
             m = r["result"].metrics
             if r["scenario"] == name and m:
                 style = dict(ms=7, color=colors[r["loss"]],
-                             mfc=colors[r["loss"]] if m["no_fall"] else "white")
+                             mfc=colors[r["loss"]] if m["outcome"] == "success" else "white")
                 iae_ax.plot(r["delay"] * 1e3, m["iae_y"], "s", **style)
                 margin_ax.plot(r["delay"] * 1e3, _margin(m, criterion), "s", **style)
         if measured:
@@ -315,9 +320,9 @@ def figure(rows, path, measured=None):
         for ax in (iae_ax, margin_ax):
             ax.grid(alpha=0.3, which="both")
     axes[0, 0].set_ylabel("IAE of y [m]")
-    axes[1, 0].set_ylabel("no-fall margin / tolerance [-]")
+    axes[1, 0].set_ylabel("smallest margin / its limit [-]")
     axes[0, 0].legend(fontsize=8)
-    fig.suptitle("S2 and S2_real against one-way delay and loss (hollow: the aircraft fell)")
+    fig.suptitle("S2 and S2_real against one-way delay and loss (hollow: not a success)")
     fig.tight_layout()
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)

@@ -16,6 +16,8 @@ Reads the bags with the mcap library (no ROS) and writes, in ``--out``:
   fig2.png, fig3.png       the panels side by side
   metrics.md, metrics.json the flight metrics of each bag (swqa_core.metrics)
 One line style per bag, as in the paper (dashed red, dash-dotted blue, solid black, ...).
+Each flight's outcome (docs/outcomes.md) is in its legend entry of (a); where a criterion
+was broken, (a) and the alpha panel mark the instant it was first crossed.
 """
 
 import argparse
@@ -52,13 +54,16 @@ def load_flight(bag, scenario_spec=None):
     model = scenario.model()
     record = flight_record(contents, scenario)
     metrics = scenario_metrics(record, scenario)
+    crossings = [(name, metrics[f"{name}_at"]) for name in metrics["criteria"]
+                 if math.isfinite(metrics.get(f"{name}_at", math.nan))]
     states = sorted(contents.messages[topics.PLANT_STATE], key=lambda m: m.sequence)
     commands = {m.sequence: m for m in contents.messages.get(topics.COMMAND, [])}
     y, dy = record.output()
     theta = np.array([math.remainder(a - b, 2 * math.pi)
                       for a, b in zip(record.state[:, 4], record.ref["theta"])])
     return {
-        "name": name, "metrics": metrics, "weight": model.params.weight,
+        "name": name, "metrics": metrics, "weight": model.params.weight, "t": record.t,
+        "crossings": crossings,
         "x_ref": record.ref["X"], "x": record.state[:, 0],
         "h": -record.state[:, 1], "h_ref": -record.ref["Z"],
         "y": np.linalg.norm(y, axis=1), "dy": np.linalg.norm(dy, axis=1), "theta": theta,
@@ -75,6 +80,15 @@ def load_flight(bag, scenario_spec=None):
     }
 
 
+def _mark_crossings(ax, flight, x, y, color):
+    """A cross and the criterion's name where each broken criterion was first crossed."""
+    for criterion, when in flight["crossings"]:
+        k = int(np.argmin(np.abs(flight["t"] - when)))
+        ax.plot(x[k], y[k], "X", color=color, ms=8, mec="black", mew=0.6)
+        ax.annotate(f"{criterion} {when:.2f} s", (x[k], y[k]), textcoords="offset points",
+                    xytext=(5, 5), fontsize=7, color=color)
+
+
 def _panel(ax, name, flights, labels):
     for i, (f, label) in enumerate(zip(flights, labels)):
         color, style = STYLES[i % len(STYLES)]
@@ -82,7 +96,9 @@ def _panel(ax, name, flights, labels):
         if name == "fig2a_position":
             if i == 0:
                 ax.plot(xr, f["h_ref"], color="0.6", lw=3, alpha=0.6, label="reference")
-            ax.plot(f["x"], f["h"], color=color, ls=style, label=label)
+            ax.plot(f["x"], f["h"], color=color, ls=style,
+                    label=f"{label}: {f['metrics']['outcome']}")
+            _mark_crossings(ax, f, f["x"], f["h"], color)
             ax.set(xlabel="X [m]", ylabel="-Z [m]", title="(a) position in the vertical plane")
         elif name == "fig2b_output":
             ax.plot(xr, f["y"], color=color, ls=style, label=label)
@@ -107,6 +123,7 @@ def _panel(ax, name, flights, labels):
         elif name == "fig3c_alpha":
             ax.plot(xr, f["alpha_ref"], color=color, ls=":", label=f"nominal {label}")
             ax.plot(xr, f["alpha"], color=color, ls="-", lw=0.8, label=f"actual {label}")
+            _mark_crossings(ax, f, xr, f["alpha"], color)
             if f["alpha0"] is not None:
                 for sign in (1, -1):
                     ax.axhline(sign * f["alpha0"], color=color, ls="--", lw=0.6,
@@ -154,7 +171,10 @@ def metrics_table(flights, labels):
         cells = []
         for f in flights:
             v = f["metrics"][key]
-            cells.append(str(v) if isinstance(v, bool) else f"{v:.6g}")
+            if isinstance(v, (tuple, list)):
+                cells.append(", ".join(v) or "-")
+            else:
+                cells.append(str(v) if isinstance(v, (bool, str)) else f"{v:.6g}")
         lines.append(f"| {key} | " + " | ".join(cells) + " |")
     return lines
 

@@ -12,9 +12,12 @@ installed executables (what ``ros2 run`` starts), with loopback-only discovery, 
 ROS_DOMAIN_ID of the run's own (``--domain``, or an explicitly set ROS_DOMAIN_ID, is
 honoured; otherwise a free one is leased, and printed, so you can watch the run live);
 stops the nodes with SIGINT at the end; reads the bag back (mcap, no ROS), checks that
-nothing was lost, and prints the metrics. Exit status: 0 on success; 1 when a node
-failed, a message was lost, a foreign publisher commanded the plant, or the aircraft
-fell; 2 for invalid arguments.
+nothing was lost, and prints the outcome and the metrics. Exit status: the flight's
+outcome when the run itself was sound (docs/outcomes.md): 0 success, 6 incomplete, 7
+lost control (also when the plant's state diverged), 8 fell; 1 when the run failed (a
+node failed, a message was lost, a foreign publisher commanded the plant: its numbers
+cannot be trusted); 2 for invalid arguments and for a scenario whose design is refused
+before flying.
 
 ``--controller`` flies another controller in place of swqa_controller/controller_node
 (swqa_controller:trim_controller, the open-loop baseline, is the template); it gets the
@@ -203,8 +206,6 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
         result.failures.append(str(exc))
         return result
     result.metrics = scenario_metrics(record, scenario)
-    if not result.metrics["no_fall"]:
-        result.failures.append("the aircraft fell (no-fall criterion violated)")
     result.mark("judge")
     return result
 
@@ -310,6 +311,10 @@ def main(argv=None):
     except (SwqaError, FileNotFoundError, ValueError) as exc:
         print(f"swqa-run: {exc}", file=sys.stderr)
         return ExitCode.BAD_INPUT
+    refusal = _design_refusal(scenario, controller)
+    if refusal is not None:
+        print(f"swqa-run: refused before flying: {refusal}", file=sys.stderr)
+        return ExitCode.BAD_INPUT
     stem = Path(args.scenario).stem if args.scenario else scenario.name
     name = args.bag or f"{stem}_{datetime.now():%Y%m%d_%H%M%S}"
     bag_dir = Path(args.bags_dir) / name
@@ -347,11 +352,33 @@ def main(argv=None):
             "metrics": result.metrics, "plant": result.plant, "recorder": result.recorder,
             "counts": result.counts, "links": result.links, "phases": result.phases(),
             "failures": result.failures}, indent=2))
+    return _exit_status(result)
+
+
+def _exit_status(result):
+    """The run's exit status (module docstring), with its last line."""
+    from swqa_core.analysis.outcome import OUTCOME_EXIT_CODES
+    if result.exit_codes.get("plant") == ExitCode.DIVERGED:
+        print("outcome: lost_control (diverged: the plant's state became non-finite)")
+        return OUTCOME_EXIT_CODES["lost_control"]
     if result.failures:
         print("FAILED: " + "\n        ".join(result.failures), file=sys.stderr)
         return ExitCode.FAILED
-    print("OK")
-    return ExitCode.OK
+    outcome = result.metrics["outcome"]
+    print("OK" if outcome == "success" else f"run OK; the flight's outcome: {outcome}")
+    return OUTCOME_EXIT_CODES[outcome]
+
+
+def _design_refusal(scenario, controller):
+    """Why the scenario's lq design is refused before flying (the DesignError's text),
+    or None; only for our controller node, which would refuse it at start-up."""
+    if controller is not None or scenario.controller.law != "lq":
+        return None
+    try:
+        scenario.controller_design()
+    except SwqaError as exc:
+        return str(exc)
+    return None
 
 
 if __name__ == "__main__":

@@ -4,6 +4,9 @@ controller-neutral metrics (analysis.transition), as tables and overlaid figures
 ``compare(laws, scenarios)`` flies every pair offline; ``sensitivity()`` flies the
 baselines with one parameter back to the autopilot's default. Both feed the generated
 blocks of docs/baselines.md (``blocks``), which swqa-compare rewrites and a test checks.
+Every flight lasts JUDGING_HORIZON (10 s): the path's 5 s, then 5 s of level flight, so a
+law slower than the path can still reach level flight before it is judged; IAE (V.7)
+stays the path's, over [0, t_N].
 """
 
 import math
@@ -13,6 +16,7 @@ import numpy as np
 from ..scenario import load_scenario
 from ..sim.simulate import simulate
 from .docblocks import markdown_table
+from .outcome import JUDGING_HORIZON
 from .transition import transition_metrics
 
 __all__ = ["LAWS", "SCENARIOS", "SENSITIVITY", "fly", "compare", "sensitivity", "blocks",
@@ -37,7 +41,7 @@ SENSITIVITY = (
     ("ardupilot", "PTCH2SRV_TCONST", 0.5),
 )
 
-_COLUMNS = (("no_fall", "no fall", None), ("altitude_lost", "alt. lost [m]", "{:.3f}"),
+_COLUMNS = (("outcome", "outcome", None), ("altitude_lost", "alt. lost [m]", "{:.3f}"),
             ("alpha_abs_max_deg", "max abs alpha [deg]", "{:.1f}"),
             ("stall_time", "t above alpha0 [s]", "{:.2f}"),
             ("time_to_level", "t to 15 m/s, level [s]", "{:.2f}"),
@@ -50,9 +54,10 @@ _COLUMNS = (("no_fall", "no fall", None), ("altitude_lost", "alt. lost [m]", "{:
 
 def fly(law, scenario, overrides=None):
     """(Scenario, SimulationResult, transition metrics) of ``law`` flying ``scenario``
-    (a name, a path or a resolved Scenario) offline."""
+    (a name, a path or a resolved Scenario) offline, for JUDGING_HORIZON."""
     base = scenario if hasattr(scenario, "flat") else load_scenario(scenario)
-    sc = base.with_values({"controller.law": law, **(overrides or {})})
+    sc = base.with_values({"controller.law": law, "simulation.duration": JUDGING_HORIZON,
+                           **(overrides or {})})
     result = simulate(sc, design=None)
     return sc, result, transition_metrics(result.record, sc)
 
@@ -69,8 +74,8 @@ def sensitivity(scenarios=("S1", "S2"), cases=SENSITIVITY):
 
 
 def _cell(key, value, fmt):
-    if key == "no_fall":
-        return "yes" if value else "NO"
+    if key == "outcome":
+        return value
     return "-" if isinstance(value, float) and math.isnan(value) else fmt.format(value)
 
 
@@ -83,8 +88,8 @@ def table(results):
 
 
 def sensitivity_table(results):
-    """One row per change: the no-fall verdict and its margins (altitude against the
-    path, sink rate) and the final speed, in each scenario."""
+    """One row per change: the outcome, the time to level flight, the altitude lost and
+    the final speed, in each scenario."""
     cases = sorted({(law, key, value) for law, key, value, _ in results},
                    key=lambda c: (SENSITIVITY.index(c) if c in SENSITIVITY else 99))
     names = sorted({name for *_, name in results})
@@ -93,9 +98,10 @@ def sensitivity_table(results):
         cells = []
         for name in names:
             m = results[(law, key, value, name)]
-            cells.append(f"{_cell('no_fall', m['no_fall'], None)}: altitude "
-                         f"{m['no_fall_altitude_margin']:+.2f} m, sink "
-                         f"{m['no_fall_climb_rate_margin']:+.2f} m/s, final V "
+            level = m["time_to_level"]
+            cells.append(f"{m['outcome']}: level at "
+                         + (f"{level:.2f} s" if not math.isnan(level) else "never")
+                         + f", lost {m['altitude_lost']:.2f} m, final V "
                          f"{m['final_speed']:.1f} m/s")
         rows.append([law, f"`{key}` = {value:g}"] + cells)
     return markdown_table(["law", "change"] + names, rows)
@@ -107,8 +113,9 @@ def blocks(results, sens):
 
 
 def figures(results, out):
-    """One PNG per scenario, the laws overlaid: altitude vs X, airspeed, angle of attack
-    and thrust vs t. Returns the paths written."""
+    """One PNG per scenario, the laws overlaid: altitude vs X (a dot where level flight was
+    reached), airspeed, angle of attack and thrust vs t, each law labelled with its
+    outcome. Returns the paths written."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -118,17 +125,22 @@ def figures(results, out):
     written = []
     for name in sorted({n for _, n in results}):
         fig, axes = plt.subplots(2, 2, figsize=(12, 8), dpi=100)
-        for (law, n), (sc, res, _) in results.items():
+        for (law, n), (sc, res, m) in results.items():
             if n != name:
                 continue
             r = res.record
             ax = axes[0, 0]
             if law == "lq":
                 ax.plot(r.ref["X"], -r.ref["Z"], color="0.6", lw=3, alpha=0.6, label="path")
-            ax.plot(r.state[:, 0], -r.state[:, 1], label=law)
-            axes[0, 1].plot(r.t, np.hypot(r.state[:, 2], r.state[:, 3]), label=law)
-            axes[1, 0].plot(r.t, np.degrees(r.alpha), label=law)
-            axes[1, 1].plot(r.t, r.thrust, label=law)
+            label = f"{law}: {m['outcome']}"
+            line, = ax.plot(r.state[:, 0], -r.state[:, 1], label=label)
+            level = m["time_to_level"]
+            if not math.isnan(level):       # where level flight was reached
+                at = int(np.argmin(np.abs(r.t - level)))
+                ax.plot(r.state[at, 0], -r.state[at, 1], "o", color=line.get_color(), ms=5)
+            axes[0, 1].plot(r.t, np.hypot(r.state[:, 2], r.state[:, 3]), label=label)
+            axes[1, 0].plot(r.t, np.degrees(r.alpha), label=label)
+            axes[1, 1].plot(r.t, r.thrust, label=label)
         titles = (("X [m]", "-Z [m]", "position"), ("t [s]", "V [m/s]", "airspeed"),
                   ("t [s]", "alpha [deg]", "angle of attack"), ("t [s]", "F [N]", "thrust"))
         for ax, (xl, yl, title) in zip(axes.ravel(), titles):

@@ -1,4 +1,4 @@
-"""Flight metrics: IAE (V.7), the no-fall criterion, thrust, alpha, final speed and path angle,
+"""Flight metrics: IAE (V.7), the outcome, thrust, alpha, final speed and path angle,
 and of the plant's models (docs/models.md): time in stall, wind, commanded and actual thrust.
 
 The same function evaluates an offline simulation and a flight read back from a bag, so
@@ -6,14 +6,14 @@ the two summaries agree by construction when the flights agree; and the flights 
 campaign (swqa_core.campaign): a record of F flights has the flight first in every series
 ((F, n+1, ...)), a stacked model (swqa_core.batch) and gives (F,) arrays per metric.
 
-No-fall criterion (docs/no-fall.md). With altitude h = -Z:
-  1. the altitude never drops more than ``altitude_tolerance`` [m] below the reference;
-  2. it never descends faster than ``sink_rate_tolerance`` [m/s] (climb rate -dZ/dt);
-  3. the altitude never drops below its start by more than ``altitude_tolerance``.
-Margins are reported as the distance to each limit (positive: inside). The vertical force
+The outcome of the flight (analysis.outcome, docs/outcomes.md): ``outcome`` (success,
+incomplete, lost_control or fell), ``criteria`` (the broken ones) and each criterion's
+margin and crossing time, judged from the trajectory alone; and the paper's
+path-tracking check ``tracking_ok`` with its margins (not a fall). The vertical force
 margin min (U - U-bar)/(m g), U = F sin(Theta) + L cos(G) - D sin(G) the upward force and
 U-bar = m (g - d2Z-bar/dt2) the upward force the reference needs, is reported as well;
 G there is the flight-path angle of the air-relative velocity (lift and drag act on it).
+IAE (V.7) integrates over [0, t_N] only, whatever the flight's duration.
 """
 
 import typing
@@ -22,21 +22,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..batch import ARRAY, stack
-from ..schema import param
+from .outcome import (OutcomeConfig, TrackingCriterion, classify, classify_flights,
+                      outcome_metrics, tracking_metrics)
 
-__all__ = ["NoFallCriterion", "FlightRecord", "flight_metrics", "scenario_metrics", "REF_FIELDS"]
+__all__ = ["FlightRecord", "flight_metrics", "scenario_metrics", "REF_FIELDS"]
 
 # Reference fields a FlightRecord carries (names of ReferenceSample attributes).
 REF_FIELDS = ("X", "Z", "X_dot", "Z_dot", "Z_ddot", "theta", "theta_rate", "frame_angle",
               "alpha", "thrust", "moment", "lift", "drag")
-
-
-@dataclass(frozen=True)
-class NoFallCriterion:
-    """The ``no_fall`` section: how much altitude loss and sink rate count as a fall."""
-
-    altitude_tolerance: float = param(0.5, "m", "altitude loss that counts as a fall", gt=0.0)
-    sink_rate_tolerance: float = param(0.5, "m/s", "sink rate that counts as a fall", gt=0.0)
 
 
 @dataclass
@@ -76,9 +69,13 @@ class FlightRecord:
         return y, dy
 
 
-def _trapezoid(values, t):
-    """Trapezoidal integral over the last axis of ``values`` sampled at ``t``."""
-    return np.sum(0.5 * (values[..., 1:] + values[..., :-1]) * np.diff(t), axis=-1)
+def _trapezoid(values, t, until=None):
+    """Trapezoidal integral over the last axis of ``values`` sampled at ``t``; with
+    ``until`` (a float or (F,) array) over the periods that end by then only."""
+    terms = 0.5 * (values[..., 1:] + values[..., :-1]) * np.diff(t)
+    if until is not None:
+        terms = terms * (t[1:] <= _per_flight(until) * (1.0 + 1e-12))
+    return np.sum(terms, axis=-1)
 
 
 def _per_flight(value):
@@ -92,15 +89,19 @@ def _value(x):
     return x.item() if x.ndim == 0 else x
 
 
-def flight_metrics(record, model, t_N, criterion=NoFallCriterion()):
+def flight_metrics(record, model, t_N, VN, tracking=TrackingCriterion(),
+                   outcome=OutcomeConfig()):
     """Metrics of one flight as a flat dict of floats (angles in degrees where named _deg);
-    of F flights (a record with the flight first, a stacked model and criterion) a dict
-    of (F,) arrays.
+    of F flights (a record with the flight first, a stacked model and configurations) a
+    dict of (F,) arrays. ``outcome`` and ``criteria`` are the class and the broken
+    criteria (analysis.outcome.classify): a string and a tuple for one flight, lists of
+    them for F.
 
     ``model`` (LongitudinalModel) gives the weight, the air data and the stall angle
     (``model.aero.alpha0``). Besides the paper's metrics: ``stall_time`` [s], the time
     with |alpha| > alpha0 (each period counted by its starting sample),
-    ``alpha_abs_max_deg``; ``altitude_lost`` [m], max(h(0) - h(t), 0); with a wind series
+    ``alpha_abs_max_deg``; ``altitude_lost`` [m], max(h(0) - h(t), 0); ``sink_rate_max``
+    [m/s], the largest dZ/dt (sink over the ground); with a wind series
     ``wind_{x,z}_{min,max}`` [m/s] and ``final_airspeed``; with commanded and actual
     thrust series ``{commanded,actual}_thrust_{min,max}`` [N]. ``final_speed`` and
     ``final_gamma_deg`` are of the inertial velocity (the path's V and Gamma).
@@ -124,24 +125,18 @@ def flight_metrics(record, model, t_N, criterion=NoFallCriterion()):
     params = model.params
     weight = params.weight
     h, h_ref = -st[..., 1], -r["Z"]
-    climb = -st[..., 3]
     upward = (felt * np.sin(st[..., 4]) + lift * np.cos(gamma) - drag * np.sin(gamma))
     upward_ref = _per_flight(params.mass) * (_per_flight(params.gravity) - r["Z_ddot"])
-    alt_margin = np.min(h - h_ref, axis=-1) + criterion.altitude_tolerance
-    rate_margin = np.min(climb, axis=-1) + criterion.sink_rate_tolerance
-    start_margin = np.min(h - h[..., :1], axis=-1) + criterion.altitude_tolerance
     late = t >= 0.5
     above = np.abs(alpha[..., :-1]) > _per_flight(np.radians(model.aero.alpha0))
-    out = {
-        "iae_y": _trapezoid(np.linalg.norm(y, axis=-1), t) / t_N,
-        "iae_dy": _trapezoid(np.linalg.norm(dy, axis=-1), t) / t_N,
+    out = outcome_metrics(t, st, alpha, air.speed.T, model.aero.alpha0, VN, outcome)
+    out.update(tracking_metrics(t, st, h_ref, tracking))
+    out.update({
+        "iae_y": _trapezoid(np.linalg.norm(y, axis=-1), t, t_N) / t_N,
+        "iae_dy": _trapezoid(np.linalg.norm(dy, axis=-1), t, t_N) / t_N,
         # |e| read as the sum of absolute values: a reading of (V.7), docs/reproduction.md
-        "iae_y_l1": _trapezoid(np.abs(y).sum(axis=-1), t) / t_N,
-        "iae_dy_l1": _trapezoid(np.abs(dy).sum(axis=-1), t) / t_N,
-        "no_fall": (alt_margin >= 0) & (rate_margin >= 0) & (start_margin >= 0),
-        "no_fall_altitude_margin": alt_margin,
-        "no_fall_climb_rate_margin": rate_margin,
-        "no_fall_start_altitude_margin": start_margin,
+        "iae_y_l1": _trapezoid(np.abs(y).sum(axis=-1), t, t_N) / t_N,
+        "iae_dy_l1": _trapezoid(np.abs(dy).sum(axis=-1), t, t_N) / t_N,
         "vertical_force_margin": np.min((upward - upward_ref)[..., :-1], axis=-1) / weight,
         "max_thrust_over_weight": np.max(thrust, axis=-1) / weight,
         "min_thrust": np.min(thrust, axis=-1),
@@ -154,11 +149,12 @@ def flight_metrics(record, model, t_N, criterion=NoFallCriterion()):
         "final_gamma_deg": np.degrees(final_gamma),
         "altitude_change": h[..., -1] - h[..., 0],
         "altitude_lost": np.maximum(np.max(h[..., :1] - h, axis=-1), 0.0),
+        "sink_rate_max": np.max(st[..., 3], axis=-1),       # max dZ/dt [m/s], over ground
         "max_position_error": np.max(np.linalg.norm(y, axis=-1), axis=-1),
         "duration": float(t[-1] - t[0]),
         "stall_time": np.sum(np.diff(t) * above, axis=-1),
         "alpha_abs_max_deg": np.degrees(np.max(np.abs(alpha), axis=-1)),
-    }
+    })
     if record.wind is not None:
         for i, axis in enumerate("xz"):
             out[f"wind_{axis}_min"] = np.min(record.wind[..., i], axis=-1)
@@ -170,10 +166,18 @@ def flight_metrics(record, model, t_N, criterion=NoFallCriterion()):
             values = series[..., :-1] if name == "commanded_thrust" else series
             out[f"{name}_min"] = np.min(values, axis=-1)
             out[f"{name}_max"] = np.max(values, axis=-1)
-    return {key: _value(value) for key, value in out.items()}
+    out = {key: _value(value) for key, value in out.items()}
+    if st.ndim == 2:
+        out["outcome"], out["criteria"] = classify(out)
+    else:
+        out["outcome"], out["criteria"] = (list(x) for x in zip(
+            *classify_flights(out, st.shape[0])))
+    return out
 
 
 def scenario_metrics(record, scenario):
     """flight_metrics of a flight of ``scenario``: the plant's aircraft and aerodynamics
-    (weight, air data, stall angle), the path's t_N and the scenario's no-fall criterion."""
-    return flight_metrics(record, scenario.model(), scenario.path.t_N, scenario.no_fall)
+    (weight, air data, stall angle), the path's t_N and V_N, and the scenario's
+    ``tracking`` and ``outcome`` sections."""
+    return flight_metrics(record, scenario.model(), scenario.path.t_N, scenario.path.VN,
+                          scenario.tracking, scenario.outcome)

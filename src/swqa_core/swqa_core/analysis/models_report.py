@@ -65,17 +65,19 @@ def blocks(res):
     for name, (_, record_res, m) in res["flights"].items():
         thrust = record_res.record.thrust[:-1]
         rows.append([name, f"{m['iae_y']:.4f}", f"{m['iae_dy']:.4f}",
-                     "yes" if m["no_fall"] else "NO", f"{m['no_fall_altitude_margin']:+.3f}",
-                     f"{m['no_fall_climb_rate_margin']:+.3f}",
-                     f"{m['no_fall_start_altitude_margin']:+.3f}",
+                     m["outcome"], "yes" if m["tracking_ok"] else "NO",
+                     f"{m['tracking_altitude_margin']:+.3f}",
+                     f"{m['tracking_sink_rate_margin']:+.3f}",
+                     f"{m['altitude_loss_margin']:+.3f}",
                      f"{m['alpha_abs_max_deg']:.1f}",
                      f"{max(-m['alpha_min_after_0_5s_deg'], m['alpha_max_after_0_5s_deg']):.1f}",
                      f"{m['stall_time']:.3f}",
                      f"{thrust.min():.2f}", f"{thrust.max():.2f}",
                      f"{m['final_speed']:.3f}", f"{m['final_gamma_deg']:+.2f}"])
     out = {"models_flights": markdown_table(
-        ["scenario", "IAE y [m]", "IAE dy [m/s]", "no fall", "altitude margin [m]",
-         "climb-rate margin [m/s]", "start-altitude margin [m]", "max abs(alpha) [deg]",
+        ["scenario", "IAE y [m]", "IAE dy [m/s]", "outcome", "tracks the path",
+         "altitude vs path [m]", "sink-rate margin [m/s]", "altitude-loss margin [m]",
+         "max abs(alpha) [deg]",
          "after 0.5 s [deg]", "abs(alpha) > alpha0 [s]", "min F [N]", "max F [N]", "final V [m/s]",
          "final Gamma [deg]"], rows)}
     rows = []
@@ -97,14 +99,16 @@ def blocks(res):
     rows = []
     for name, runs in res["seeds"].items():
         iae = np.array([m["iae_y"] for m in runs])
-        margin = np.array([m["no_fall_altitude_margin"] for m in runs])
-        rows.append([name, f"{len(runs)}", f"{sum(m['no_fall'] for m in runs)}",
+        margin = np.array([m["tracking_altitude_margin"] for m in runs])
+        rows.append([name, f"{len(runs)}",
+                     f"{sum(m['outcome'] == 'success' for m in runs)}",
+                     f"{sum(m['tracking_ok'] for m in runs)}",
                      f"{np.median(iae):.4f}", f"{iae.max():.4f}", f"{margin.min():+.3f}",
                      f"{max(m['alpha_abs_max_deg'] for m in runs):.1f}",
                      f"{np.median([m['stall_time'] for m in runs]):.3f}"])
     out["models_seeds"] = markdown_table(
-        ["scenario", "seeds", "no fall", "median IAE y [m]", "max IAE y [m]",
-         "min altitude margin [m]", "max abs(alpha) [deg]", "median time abs(alpha) > alpha0 [s]"],
+        ["scenario", "seeds", "success", "track the path", "median IAE y [m]",
+         "max IAE y [m]", "min altitude vs path [m]", "max abs(alpha) [deg]", "median time abs(alpha) > alpha0 [s]"],
         rows)
     return out
 

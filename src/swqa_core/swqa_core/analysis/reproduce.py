@@ -98,7 +98,7 @@ def compute():
     out["table2"] = {}
     keys = ("iae_y", "iae_dy", "iae_y_l1", "iae_dy_l1", "max_thrust_over_weight", "min_thrust", "alpha_min_deg",
             "alpha_max_deg", "alpha_min_after_0_5s_deg", "alpha_max_after_0_5s_deg",
-            "final_speed", "final_gamma_deg", "no_fall", "altitude_change")
+            "final_speed", "final_gamma_deg", "outcome", "altitude_change")
     for name in ("S1", "S2", "S3"):
         metrics, _ = _fly(name)
         out["table2"][name] = {k: metrics[k] for k in keys}
@@ -166,7 +166,7 @@ def blocks(res):
     out["table2"] = markdown_table(["scenario", "paper IAE y", "ours (2-norm)", "err", "ours (1-norm)",
                             "err", "paper IAE dy/dt", "ours (2-norm)", "err", "ours (1-norm)",
                             "err"], rows)
-    rows = [[v["label"], f"{v['iae_y']:.5f}", f"{v['iae_dy']:.5f}", "yes" if v["no_fall"] else "NO",
+    rows = [[v["label"], f"{v['iae_y']:.5f}", f"{v['iae_dy']:.5f}", "NO" if v["outcome"] == "fell" else "yes",
              f"{v['max_thrust_over_weight']:.3f}", f"{v['min_thrust']:.2f}",
              f"{v['alpha_min_after_0_5s_deg']:.2f} / {v['alpha_max_after_0_5s_deg']:.2f}",
              f"{v['alpha_min_deg']:.2f} / {v['alpha_max_deg']:.2f}",

@@ -1,22 +1,27 @@
-"""Plain-text summary of flight metrics, beside the paper's Table II where it applies."""
+"""Plain-text summary of flight metrics: the outcome first (class, then each criterion
+with its margin), then the metrics, beside the paper's Table II where it applies."""
+
+import math
 
 from ..paper_values import PAPER_SCENARIOS, TABLE_II
+from .outcome import CRITERIA, OUTCOMES
 
-__all__ = ["format_metrics", "paper_scenario"]
+__all__ = ["format_metrics", "format_outcome", "paper_scenario"]
 
-# Keys that do not change a flight: its labels and how a fall is judged.
-_NOT_FLOWN = ("name", "description", "no_fall.")
+# Keys that do not change a flight: its labels and how it is judged.
+_NOT_FLOWN = ("name", "description", "tracking.", "outcome.")
+_CLASS_TITLES = {"fell": "fell", "lost_control": "lost control", "incomplete": "incomplete"}
 
 _ROWS = (
     ("iae_y", "IAE of y = [x^, z^] (V.7)", "m", "{:.5f}"),
     ("iae_dy", "IAE of dy/dt (V.7)", "m/s", "{:.5f}"),
     ("iae_y_l1", "  same, |e| = |x^| + |z^|", "m", "{:.5f}"),
     ("iae_dy_l1", "  same, |e| = |dx^| + |dz^|", "m/s", "{:.5f}"),
-    ("no_fall", "no fall (docs/no-fall.md)", "", "{}"),
-    ("no_fall_altitude_margin", "  altitude margin vs reference", "m", "{:+.4f}"),
-    ("no_fall_climb_rate_margin", "  sink-rate margin", "m/s", "{:+.4f}"),
-    ("no_fall_start_altitude_margin", "  margin over start altitude", "m", "{:+.4f}"),
+    ("tracking_ok", "tracks the path (tracking.*)", "", "{}"),
+    ("tracking_altitude_margin", "  altitude margin vs reference", "m", "{:+.4f}"),
+    ("tracking_sink_rate_margin", "  sink-rate margin", "m/s", "{:+.4f}"),
     ("vertical_force_margin", "  min (U - U-bar) / (m g)", "-", "{:+.4f}"),
+    ("altitude_lost", "altitude lost", "m", "{:.4f}"),
     ("max_thrust_over_weight", "max thrust / weight", "-", "{:.4f}"),
     ("min_thrust", "min thrust", "N", "{:.4f}"),
     ("alpha_min_deg", "alpha min", "deg", "{:.3f}"),
@@ -55,18 +60,45 @@ def paper_scenario(scenario):
     return None
 
 
+def format_outcome(metrics):
+    """The outcome lines: ``outcome: <class>`` (with the broken criteria), then each
+    criterion's margin (unit; '<' marks a broken one) and crossing time, by class."""
+    broken = metrics.get("criteria", ())
+    lines = [f"outcome: {metrics['outcome']}" + (f" ({', '.join(broken)})" if broken else "")
+             + " (docs/outcomes.md)"]
+    if "diverged" in broken:
+        lines.append(f"  diverged at t = {metrics['diverged_at']:.3f} s")
+    for outcome in reversed(OUTCOMES[1:]):
+        cells = []
+        for c in (c for c in CRITERIA if c.outcome == outcome):
+            margin = metrics.get(f"{c.name}_margin", math.nan)
+            if not math.isfinite(margin):
+                continue
+            when = metrics.get(f"{c.name}_at", math.nan)
+            cells.append(f"{c.name} {margin:+.3f} {c.unit}" + (" <" if margin < 0 else "")
+                         + (f" at {when:.3f} s" if math.isfinite(when) else ""))
+        if outcome == "incomplete":
+            ttl = metrics.get("time_to_level", math.nan)
+            cells.append("time to level " + (f"{ttl:.3f} s" if math.isfinite(ttl) else
+                                               "never"))
+        lines.append(f"  {_CLASS_TITLES[outcome] + ':':14s} " + ", ".join(cells))
+    return lines
+
+
 def format_metrics(metrics, scenario=None):
-    """Lines of a metric table; the paper's value and our relative difference beside it
-    only when ``scenario`` is one of the paper's flights (``paper_scenario``)."""
+    """Lines of the outcome (``format_outcome``) and of a metric table; the paper's value
+    and our relative difference beside it only when ``scenario`` is one of the paper's
+    flights (``paper_scenario``)."""
     paper_name = paper_scenario(scenario) if scenario is not None else None
+    head = format_outcome(metrics) if "outcome" in metrics else []
     if paper_name is None:
-        lines = [f"{'metric':34s} {'value':>12s}  unit"]
+        lines = head + [f"{'metric':34s} {'value':>12s}  unit"]
         for key, label, unit, fmt in _ROWS:
             if key in metrics:
                 lines.append(f"{label:34s} {_text(metrics[key], fmt):>12s}  {unit}")
         return lines
     paper = TABLE_II[paper_name]
-    lines = [f"{'metric':34s} {'ours':>12s} {'paper ' + paper_name:>10s} {'diff':>8s}  unit"]
+    lines = head + [f"{'metric':34s} {'ours':>12s} {'paper ' + paper_name:>10s} {'diff':>8s}  unit"]
     for key, label, unit, fmt in _ROWS:
         if key not in metrics:
             continue

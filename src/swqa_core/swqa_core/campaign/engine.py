@@ -22,6 +22,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from ..analysis.metrics import flight_metrics, scenario_metrics
+from ..analysis.outcome import REFUSED, criterion_columns, describe
 from ..batch import stack, structure
 from ..control.factory import make_controller
 from ..design.reference import ReferenceSample
@@ -30,36 +31,44 @@ from ..sim.plant import PlantSimulator, initial_state
 from ..sim.simulate import fly, reference_samples, simulate
 
 __all__ = ["METRICS", "SERIES", "SERIES_STEP", "DesignCache", "FlightOutcome",
-           "fly_flights", "failure_reason", "series_grid"]
+           "fly_flights", "flight_reasons", "series_grid"]
 
 # The metric columns of the result table, in order (flight_metrics' keys; those of the
-# wind and actuator models are NaN for the flights without them).
+# wind and actuator models are NaN for the flights without them): the outcome's criteria
+# (margin and crossing time each, analysis.outcome), the path-tracking check, the rest.
 METRICS = (
-    "no_fall", "no_fall_altitude_margin", "no_fall_climb_rate_margin",
-    "no_fall_start_altitude_margin", "vertical_force_margin", "iae_y", "iae_dy",
-    "iae_y_l1", "iae_dy_l1", "max_position_error", "altitude_lost", "altitude_change",
+    *criterion_columns(), "time_to_level", "diverged_at", "tracking_ok",
+    "tracking_altitude_margin", "tracking_altitude_at", "tracking_sink_rate_margin",
+    "tracking_sink_rate_at", "vertical_force_margin", "iae_y", "iae_dy",
+    "iae_y_l1", "iae_dy_l1", "max_position_error", "altitude_lost", "altitude_change", "sink_rate_max",
     "alpha_abs_max_deg", "alpha_min_deg", "alpha_max_deg", "alpha_min_after_0_5s_deg",
     "alpha_max_after_0_5s_deg", "stall_time", "min_thrust", "max_thrust",
     "max_thrust_over_weight", "final_speed", "final_gamma_deg", "final_airspeed",
     "wind_x_min", "wind_x_max", "wind_z_min", "wind_z_max", "commanded_thrust_min",
     "commanded_thrust_max", "actual_thrust_min", "actual_thrust_max")
-SERIES = ("altitude_error", "alpha_deg")   # along the flight, for the report's bands
+SERIES = ("altitude_change", "altitude_error", "alpha_deg")   # for the report's bands
 SERIES_STEP = 0.02                         # [s] their sampling
 _BATCHED_LAWS = ("lq", "trim")
 
 
 @dataclass
 class FlightOutcome:
-    """What a chunk gives: per flight (in the order asked) its metrics and failure
-    reason, and the series sampled every SERIES_STEP.
+    """What a chunk gives: per flight (in the order asked) its metrics, outcome and its
+    reasons, and the series sampled every SERIES_STEP.
 
     metrics : {metric: (F,) array} for METRICS (NaN where a flight has none).
-    failure : list of F strings ('' when the flight flew and did not fall).
+    outcome : list of F classes (analysis.outcome.OUTCOMES, or ``refused``).
+    criteria : list of F tuples of the broken criteria ('scenario' or 'design' for a
+        refused flight).
+    reasons : list of F strings: each broken criterion with its margin and crossing time,
+        or why the flight was refused; '' for a success.
     series : {name: (F, S) float32 array} for SERIES, NaN for flights that did not fly.
     """
 
     metrics: dict
-    failure: list
+    outcome: list
+    criteria: list
+    reasons: list
     series: dict
 
 
@@ -119,20 +128,10 @@ class DesignCache:
         return self._designs[key]
 
 
-def failure_reason(metrics, k=None):
-    """Why flight ``k`` of ``metrics`` (a dict of flight_metrics) failed: '' when it
-    flew and did not fall, 'fell: ...' naming the limits it crossed."""
-    def value(name):
-        v = metrics[name]
-        return v if k is None else v[k]
-
-    if not value("no_fall"):
-        crossed = [text for name, text in (
-            ("no_fall_altitude_margin", "altitude below the reference"),
-            ("no_fall_climb_rate_margin", "sink rate"),
-            ("no_fall_start_altitude_margin", "altitude below the start")) if value(name) < 0]
-        return "fell: " + ", ".join(crossed)
-    return ""
+def flight_reasons(criteria, metrics, k=None):
+    """'; '-joined text of the broken ``criteria`` of flight ``k`` of ``metrics``: each
+    with its margin and the time it was first crossed ('' for none)."""
+    return "; ".join(describe(criteria, metrics, k))
 
 
 def fly_flights(scenarios, cache=None, grid=None):
@@ -144,21 +143,22 @@ def fly_flights(scenarios, cache=None, grid=None):
     grid = grid if grid is not None else (series_grid(valid[0]) if valid else np.zeros(0))
     count = len(scenarios)
     metrics = {name: np.full(count, np.nan) for name in METRICS}
-    failure = [""] * count
-    series = {name: None for name in SERIES}
+    verdict = FlightOutcome(metrics, [REFUSED] * count, [()] * count, [""] * count,
+                            {name: None for name in SERIES})
     groups, laws = {}, {}
     for i, sc in enumerate(scenarios):
         if isinstance(sc, Exception):
-            failure[i] = f"scenario refused: {sc}"
+            verdict.criteria[i], verdict.reasons[i] = ("scenario",), f"scenario refused: {sc}"
             continue
         design = None
         if sc.controller.law == "lq":
             design = cache.design(sc)
             if isinstance(design, Exception):
-                failure[i] = f"design refused: {design}"
+                verdict.criteria[i] = ("design",)
+                verdict.reasons[i] = f"design refused: {design}"
                 continue
         if sc.controller.law not in _BATCHED_LAWS:
-            _store(metrics, failure, series, [i], _fly_one(sc, cache), grid)
+            _store(verdict, [i], _fly_one(sc, cache), grid)
             continue
         law = cache.law(sc, design)
         plant = PlantSimulator(sc, initial_state(cache.references(sc)[0]))
@@ -170,11 +170,11 @@ def fly_flights(scenarios, cache=None, grid=None):
         groups.setdefault(key, []).append((i, sc, plant, law))
     for members in groups.values():
         indices = [m[0] for m in members]
-        _store(metrics, failure, series, indices, _fly_stack(members, cache), grid)
+        _store(verdict, indices, _fly_stack(members, cache), grid)
     for name in SERIES:
-        if series[name] is None:
-            series[name] = np.full((count, len(grid)), np.nan, dtype=np.float32)
-    return FlightOutcome(metrics, failure, series)
+        if verdict.series[name] is None:
+            verdict.series[name] = np.full((count, len(grid)), np.nan, dtype=np.float32)
+    return verdict
 
 
 def _fly_one(sc, cache):
@@ -195,9 +195,10 @@ def _fly_stack(members, cache):
     with np.errstate(all="ignore"):
         result = fly(plant, law, refs, first.simulation, not first.actuators.ideal,
                      flights=len(members))
-        t_n = stack([sc.path for sc in scenarios]).t_N
-        out = flight_metrics(result.record, plant.model, t_n,
-                             stack([sc.no_fall for sc in scenarios]))
+        path = stack([sc.path for sc in scenarios])
+        out = flight_metrics(result.record, plant.model, path.t_N, path.VN,
+                             stack([sc.tracking for sc in scenarios]),
+                             stack([sc.outcome for sc in scenarios]))
     return out, result.record
 
 
@@ -211,28 +212,25 @@ def _stacked_references(columns):
             for i in range(ticks)]
 
 
-def _store(metrics, failure, series, indices, flown, grid):
-    """Write the metrics, failure reasons and series of flights ``indices``."""
+def _store(verdict, indices, flown, grid):
+    """Write the metrics, outcomes and series of flights ``indices`` into ``verdict``."""
     out, record = flown
     count = len(indices)
     columns = {name: np.broadcast_to(np.asarray(out[name], dtype=float), (count,))
                for name in METRICS if name in out}
     state = record.state.reshape((count,) + record.state.shape[-2:])
     finite = np.isfinite(state).all(axis=(-1, -2))
+    outcomes = [out["outcome"]] if isinstance(out["outcome"], str) else out["outcome"]
+    criteria = [out["criteria"]] if isinstance(out["outcome"], str) else out["criteria"]
     for j, i in enumerate(indices):
         for name, values in columns.items():
-            metrics[name][i] = values[j]
-        if not finite[j]:
-            bad = int(np.argmax(~np.isfinite(state[j]).all(axis=-1)))
-            failure[i] = f"diverged at t = {record.t[bad]:.3f} s"
-            for name in METRICS:
-                metrics[name][i] = np.nan
-        else:
-            failure[i] = failure_reason({n: columns[n] for n in columns}, j) if \
-                "no_fall" in columns else ""
+            verdict.metrics[name][i] = values[j]
+        verdict.outcome[i], verdict.criteria[i] = outcomes[j], tuple(criteria[j])
+        verdict.reasons[i] = flight_reasons(criteria[j], columns, j)
+    series = verdict.series
     for name, values in _flight_series(record, count).items():
         if series[name] is None:
-            series[name] = np.full((len(failure), len(grid)), np.nan, dtype=np.float32)
+            series[name] = np.full((len(verdict.outcome), len(grid)), np.nan, dtype=np.float32)
         for j, i in enumerate(indices):
             series[name][i] = np.interp(grid, record.t, values[j]) if finite[j] else np.nan
 
@@ -244,8 +242,9 @@ def series_grid(scenario):
 
 
 def _flight_series(record, count):
-    """{name: (F, n+1)} of SERIES: h - h-bar [m] and alpha [deg]."""
+    """{name: (F, n+1)} of SERIES: h - h(0) [m], h - h-bar [m] and alpha [deg]."""
     z = record.state[..., 1].reshape(count, -1)
     z_ref = np.broadcast_to(record.ref["Z"], z.shape)
     alpha = record.alpha.reshape(count, -1)
-    return {"altitude_error": -(z - z_ref), "alpha_deg": np.degrees(alpha)}
+    return {"altitude_change": -(z - z[:, :1]), "altitude_error": -(z - z_ref),
+            "alpha_deg": np.degrees(alpha)}

@@ -18,14 +18,16 @@ from pathlib import Path
 
 from ..analysis.docblocks import markdown_table, print_blocks, update_blocks
 from .parallel import run_campaign
-from .report import figures, summary, worst_table
+from ..analysis.outcome import OUTCOMES
+from .report import figures, rate_text, rates_table, summary
 from .spec import load_campaign
 
 __all__ = ["EXAMPLES", "run_examples", "blocks", "main"]
 
 EXAMPLES = ("S2_mass_inertia_lift", "S2_stall_gust_grid", "S2_real_turbulence_noise")
-_SHOWN = (("no_fall_margin", "m or m/s"), ("iae_y", "m"), ("alpha_abs_max_deg", "deg"),
-          ("stall_time", "s"), ("max_thrust", "N"))
+_SHOWN = (("altitude_loss_margin", "m"), ("stall_margin", "s"), ("level_margin", "s"),
+          ("time_to_level", "s"), ("iae_y", "m"), ("alpha_abs_max_deg", "deg"),
+          ("max_thrust", "N"))
 
 
 def run_examples(directory):
@@ -45,19 +47,27 @@ def blocks(runs):
     rows, out = [], {}
     for name, (directory, _) in runs.items():
         s = summary(directory)
-        lo, hi = s["interval"]
-        rows.append([name, s["flights"], f"{s['no_fall']}", f"{s['rate']:.1%}",
-                     f"{lo:.1%} - {hi:.1%}",
-                     ", ".join(f"{k} {v}" for k, v in s["failures"].items()) or "-",
+        rows.append([name, s["flights"], s["flown"],
+                     *(rate_text(s["rates"][c]) for c in OUTCOMES),
+                     ", ".join(f"{k} {v}" for k, v in s["reasons"].items()) or "-",
                      ", ".join(s["influential"]) or "-"])
-        lines = markdown_table(["metric", "unit", "p5", "p50", "p95", "min", "max"],
-                               [[m, unit, *(f"{s['percentiles'][m][i]:.4g}"
-                                            for i in (1, 3, 5, 0, 6))]
-                                for m, unit in _SHOWN])
-        out[f"campaign_{name}"] = lines + ["", "Worst flights:", ""] + worst_table(s, 3)
+        lines = rates_table(s) + [""]
+        lines += markdown_table(["metric", "unit", "p5", "p50", "p95", "min", "max"],
+                                [[m, unit, *(f"{s['percentiles'][m][i]:.4g}"
+                                             for i in (1, 3, 5, 0, 6))]
+                                 for m, unit in _SHOWN if s["percentiles"][m]])
+        failed = s["failed"][:5]
+        lines += ["", f"Flights that did not succeed: {len(s['failed'])}"
+                  + (" (the first five):" if len(s["failed"]) > 5 else
+                     (":" if failed else "."))]
+        if failed:
+            lines += [""] + markdown_table(["flight", "outcome", "reasons"],
+                                           [[f["flight"], f["outcome"], f["reasons"]]
+                                            for f in failed])
+        out[f"campaign_{name}"] = lines
     out["campaign_examples"] = markdown_table(
-        ["campaign", "flights", "no fall", "rate", "Wilson 95 %", "failures",
-         "most influential keys"], rows)
+        ["campaign", "flights", "flown", *OUTCOMES, "reasons", "keys most tied to failure"],
+        rows)
     return out
 
 

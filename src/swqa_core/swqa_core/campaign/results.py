@@ -7,9 +7,11 @@
                                 a chunk is done when its parquet file is there
     DIR/flights.parquet         one row per flight, in flight order, once every chunk is
     DIR/flights.csv             in: flight, seed, every varied key's value (a column per
-                                element of a vector key), every metric (engine.METRICS),
-                                failure ('' or why: scenario refused, design refused,
-                                diverged, fell)
+                                element of a vector key), outcome (success, incomplete,
+                                lost_control, fell or refused), criteria (the broken
+                                ones, comma-separated), reasons (each with its margin
+                                and crossing time, or why the flight was refused),
+                                every metric (engine.METRICS)
 
 Every run of a directory reads the base scenario back from campaign.yaml (its resolved
 form), so a resumed run, a report and ``campaign_flight_scenario`` see the very flights
@@ -140,16 +142,18 @@ def _write_atomic(path, data):
 
 def chunk_table(plan, indices, outcome):
     """{column: list or array} of the rows of flights ``indices`` (COLUMNS_FIRST, the
-    varied keys, METRICS, failure) from their engine.FlightOutcome."""
+    varied keys, outcome, criteria, reasons, METRICS) from their engine.FlightOutcome."""
     table = {"flight": np.asarray(indices, dtype=np.int64),
              "seed": plan.seeds[np.asarray(indices, dtype=np.int64)]}
     table.update(plan.columns(indices))
+    table["outcome"] = list(outcome.outcome)
+    table["criteria"] = [",".join(c) for c in outcome.criteria]
+    table["reasons"] = list(outcome.reasons)
     for name in METRICS:
         values = outcome.metrics[name]
-        if name == "no_fall":
+        if name == "tracking_ok":
             values = [None if np.isnan(v) else bool(v) for v in values]
         table[name] = values
-    table["failure"] = list(outcome.failure)
     return table
 
 

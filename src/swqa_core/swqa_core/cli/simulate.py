@@ -2,7 +2,9 @@
 
     swqa-simulate S2 [--set section.key=value ...] [--json PATH]
 
-The same metrics as ``swqa-run`` prints for the same scenario through the ROS graph.
+The same metrics as ``swqa-run`` prints for the same scenario through the ROS graph, and
+the same exit status: 0 success, 6 incomplete, 7 lost control, 8 fell (the outcome,
+docs/outcomes.md); 2 for an invalid or refused scenario.
 """
 
 import argparse
@@ -11,6 +13,7 @@ import sys
 import time
 
 from ..analysis.metrics import scenario_metrics
+from ..analysis.outcome import OUTCOME_EXIT_CODES
 from ..analysis.summary import format_metrics
 from ..errors import SwqaError
 from ..scenario import load_scenario
@@ -40,7 +43,7 @@ def main(argv=None):
     if args.json:
         with open(args.json, "w") as out:
             json.dump(metrics, out, indent=2)
-    return 0 if metrics["no_fall"] else 1
+    return OUTCOME_EXIT_CODES[metrics["outcome"]]
 
 
 if __name__ == "__main__":

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import yaml
 
-from ..analysis.metrics import NoFallCriterion
+from ..analysis.outcome import OutcomeConfig, TrackingCriterion
 from ..control.factory import ControllerConfig
 from ..design.controller_design import DesignConfig, FilterConfig, design_controller
 from ..design.reference import PathConfig, ReferencePath
@@ -41,6 +41,9 @@ __all__ = ["Scenario", "load_scenario", "parse_set", "scenario_keys", "to_yaml",
 
 # Sections of the first layout (bags before the schema): what they became.
 _RENAMED = {"limits": "actuators", "aircraft_overrides": "aircraft"}
+# Keys that were renamed since: read under their new name (bags and files store the old).
+_MOVED = {"no_fall.altitude_tolerance": "tracking.altitude_tolerance",
+          "no_fall.sink_rate_tolerance": "tracking.sink_rate_tolerance"}
 
 
 @dataclass(frozen=True)
@@ -66,7 +69,10 @@ class Scenario:
     sensors: SensorConfig = section(SensorConfig, "noise, bias and delay of the state the "
                                     "controller reads")
     simulation: SimulationConfig = section(SimulationConfig, "rates, duration and random seed")
-    no_fall: NoFallCriterion = section(NoFallCriterion, "the no-fall criterion (docs/no-fall.md)")
+    outcome: OutcomeConfig = section(OutcomeConfig, "the limits of a flight's outcome: fell, "
+                                     "lost control, incomplete (docs/outcomes.md)")
+    tracking: TrackingCriterion = section(TrackingCriterion, "the paper's path-tracking "
+                                          "check (docs/outcomes.md)")
     sources: dict = field(default_factory=dict, compare=False, repr=False,
                           metadata={"swqa_internal": True})
 
@@ -184,7 +190,7 @@ def _read_file(path):
     if not isinstance(root, yaml.MappingNode):
         raise ParameterError(f"scenario file {path} must hold a mapping")
     entries = []
-    _walk(root, "", source, entries, _section_prefixes() | set(_RENAMED))
+    _walk(root, "", source, entries, _readable_sections())
     return entries
 
 
@@ -217,8 +223,14 @@ def _relative(spec, near):
     return candidate if candidate.suffix in (".yaml", ".yml") and candidate.is_file() else spec
 
 
+def _readable_sections():
+    """Section names a file or a stored scenario may hold: today's, the renamed ones and
+    the heads of moved keys."""
+    return _section_prefixes() | set(_RENAMED) | {k.split(".")[0] for k in _MOVED}
+
+
 def _flatten_mapping(mapping, prefix, origin, out):
-    sections = _section_prefixes()
+    sections = _readable_sections()
     for key, value in mapping.items():
         name = prefix + str(key)
         if name in sections and isinstance(value, dict):
@@ -263,6 +275,8 @@ def resolve(entries):
     known = scenario_keys()
     given, sources = {}, {}
     for name, value, origin in entries:
+        if name in _MOVED:
+            name, origin = _MOVED[name], f"{origin}, as {name}"
         if name not in known:
             head = name.split(".")[0]
             if head in _RENAMED:
