@@ -496,7 +496,8 @@ def flights():
 def test_path_presets_fly_the_path_without_falling(flights, label, name):
     sc, res = flights[label, name]
     metrics = scenario_metrics(res.record, sc)
-    assert metrics["no_fall"], {k: v for k, v in metrics.items() if k.startswith("no_fall")}
+    assert metrics["tracking_ok"], {k: v for k, v in metrics.items() if k.startswith("tracking")}
+    assert metrics["outcome"] != "fell", metrics["criteria"]
     phases = [c.phase for c in res.outputs]
     first = {p: phases.index(p) for p in set(phases)}
     assert sorted(first, key=first.get) == ["hover", "transition", "fixed_wing"]
@@ -511,7 +512,8 @@ def test_stock_laws_climb_out_without_the_path(flights, label, name):
     sc, res = flights[label, name]
     phases = [c.phase for c in res.outputs]
     assert phases[0] == "transition" and phases[-1] == "fixed_wing"
-    assert transition_metrics(res.record, sc)["altitude_lost"] == 0.0
+    metrics = transition_metrics(res.record, sc)
+    assert metrics["altitude_lost"] == 0.0 and not metrics["tracking_ok"]
     switch = phases.index("fixed_wing")
     assert -res.record.state[switch, 1] < -res.record.ref["Z"][switch] - 1.0
 

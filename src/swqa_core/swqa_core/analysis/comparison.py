@@ -6,6 +6,9 @@ baseline with a preset (``px4:path``, control.factory.variant_values). ``sensiti
 flies each baseline's path preset with one of its departures back to the autopilot's
 default. Both feed the generated blocks of docs/baselines.md (``blocks``), which
 swqa-compare rewrites and a test checks.
+Every flight lasts JUDGING_HORIZON (10 s): the path's 5 s, then 5 s of level flight, so a
+law slower than the path can still reach level flight before it is judged; IAE (V.7)
+stays the path's, over [0, t_N].
 """
 
 import math
@@ -16,6 +19,7 @@ from ..control.factory import BASELINES, variant_values
 from ..scenario import load_scenario, scenario_keys
 from ..sim.simulate import simulate
 from .docblocks import markdown_table
+from .outcome import JUDGING_HORIZON, tracking_metrics
 from .transition import transition_metrics
 
 __all__ = ["LAWS", "SCENARIOS", "SENSITIVITY", "fly", "compare", "sensitivity", "blocks",
@@ -30,7 +34,7 @@ SENSITIVITY = tuple((name.split(".")[1], name.split(".")[2], key.default)
                     for name, key in scenario_keys().items()
                     if key.presets and name.split(".")[1] in BASELINES)
 
-_COLUMNS = (("no_fall", "no fall", None), ("altitude_lost", "alt. lost [m]", "{:.3f}"),
+_COLUMNS = (("outcome", "outcome", None), ("altitude_lost", "alt. lost [m]", "{:.3f}"),
             ("alpha_abs_max_deg", "max abs alpha [deg]", "{:.1f}"),
             ("stall_time", "t above alpha0 [s]", "{:.2f}"),
             ("time_to_level", "t to 15 m/s, level [s]", "{:.2f}"),
@@ -44,9 +48,10 @@ _COLUMNS = (("no_fall", "no fall", None), ("altitude_lost", "alt. lost [m]", "{:
 def fly(law, scenario, overrides=None):
     """(Scenario, SimulationResult, transition metrics) of ``law`` (a label of
     ``variant_values``) flying ``scenario`` (a name, a path or a resolved Scenario)
-    offline."""
+    offline, for JUDGING_HORIZON."""
     base = scenario if hasattr(scenario, "flat") else load_scenario(scenario)
-    sc = base.with_values({**variant_values(law), **(overrides or {})})
+    sc = base.with_values({**variant_values(law), "simulation.duration": JUDGING_HORIZON,
+                           **(overrides or {})})
     result = simulate(sc, design=None)
     return sc, result, transition_metrics(result.record, sc)
 
@@ -58,15 +63,28 @@ def compare(laws=LAWS, scenarios=SCENARIOS):
 
 def sensitivity(scenarios=("S1", "S2"), cases=SENSITIVITY):
     """{(law, key, value, scenario name): metrics} of each one-parameter change of the
-    law's path preset."""
-    return {(law, key, value, name): fly(f"{law}:path", name,
-                                         {f"controller.{law}.{key}": value})[2]
-            for law, key, value in cases for name in scenarios}
+    law's path preset; with ``tracking_climb_ok``, the path-tracking check over the
+    path's own [0, t_N] (``tracking_ok`` is over the whole flight)."""
+    out = {}
+    for law, key, value in cases:
+        for name in scenarios:
+            sc, result, metrics = fly(f"{law}:path", name, {f"controller.{law}.{key}": value})
+            out[(law, key, value, name)] = dict(metrics,
+                                                tracking_climb_ok=_tracks_climb(result, sc))
+    return out
+
+
+def _tracks_climb(result, scenario):
+    """The path-tracking check (analysis.outcome.tracking_metrics) over [0, t_N]."""
+    r = result.record
+    n = int(np.searchsorted(r.t, scenario.path.t_N, side="right"))
+    return bool(tracking_metrics(r.t[:n], r.state[:n], -r.ref["Z"][:n],
+                                 scenario.tracking)["tracking_ok"])
 
 
 def _cell(key, value, fmt):
-    if key == "no_fall":
-        return "yes" if value else "NO"
+    if key == "outcome":
+        return value
     return "-" if isinstance(value, float) and math.isnan(value) else fmt.format(value)
 
 
@@ -79,8 +97,9 @@ def table(results):
 
 
 def sensitivity_table(results):
-    """One row per change: the no-fall verdict and its margins (altitude against the
-    path, sink rate), the final speed and flight-path angle, in each scenario."""
+    """One row per change: the outcome, the time to level flight, the altitude lost,
+    whether the flight tracks the path (the path-tracking check over the climb to t_N /
+    over the whole flight) and the final speed, in each scenario."""
     cases = sorted({(law, key, value) for law, key, value, _ in results},
                    key=lambda c: (SENSITIVITY.index(c) if c in SENSITIVITY else 99))
     names = sorted({name for *_, name in results})
@@ -89,10 +108,13 @@ def sensitivity_table(results):
         cells = []
         for name in names:
             m = results[(law, key, value, name)]
-            cells.append(f"{_cell('no_fall', m['no_fall'], None)}: altitude "
-                         f"{m['no_fall_altitude_margin']:+.2f} m, sink "
-                         f"{m['no_fall_climb_rate_margin']:+.2f} m/s, final V "
-                         f"{m['final_speed']:.1f} m/s, Gamma {m['final_gamma_deg']:+.1f} deg")
+            level = m["time_to_level"]
+            tracks = "/".join("yes" if m[k] else "NO" for k in ("tracking_climb_ok",
+                                                                  "tracking_ok"))
+            cells.append(f"{m['outcome']}: level at "
+                         + (f"{level:.2f} s" if not math.isnan(level) else "never")
+                         + f", lost {m['altitude_lost']:.2f} m, tracks the path {tracks}"
+                         + f", final V {m['final_speed']:.1f} m/s")
         text = f"{value:g}" if isinstance(value, float) else str(value)
         rows.append([f"{law}:path", f"`{key}` = {text}"] + cells)
     return markdown_table(["preset", "back to stock"] + names, rows)
@@ -104,8 +126,9 @@ def blocks(results, sens):
 
 
 def figures(results, out):
-    """One PNG per scenario, the laws overlaid: altitude vs X, airspeed, angle of attack
-    and thrust vs t. Returns the paths written."""
+    """One PNG per scenario, the laws overlaid: altitude vs X (a dot where level flight was
+    reached), airspeed, angle of attack and thrust vs t, each law labelled with its
+    outcome. Returns the paths written."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -115,17 +138,22 @@ def figures(results, out):
     written = []
     for name in sorted({n for _, n in results}):
         fig, axes = plt.subplots(2, 2, figsize=(12, 8), dpi=100)
-        for (law, n), (sc, res, _) in results.items():
+        for (law, n), (sc, res, m) in results.items():
             if n != name:
                 continue
             r = res.record
             ax = axes[0, 0]
             if law == "lq":
                 ax.plot(r.ref["X"], -r.ref["Z"], color="0.6", lw=3, alpha=0.6, label="path")
-            ax.plot(r.state[:, 0], -r.state[:, 1], label=law)
-            axes[0, 1].plot(r.t, np.hypot(r.state[:, 2], r.state[:, 3]), label=law)
-            axes[1, 0].plot(r.t, np.degrees(r.alpha), label=law)
-            axes[1, 1].plot(r.t, r.thrust, label=law)
+            label = f"{law}: {m['outcome']}"
+            line, = ax.plot(r.state[:, 0], -r.state[:, 1], label=label)
+            level = m["time_to_level"]
+            if not math.isnan(level):       # where level flight was reached
+                at = int(np.argmin(np.abs(r.t - level)))
+                ax.plot(r.state[at, 0], -r.state[at, 1], "o", color=line.get_color(), ms=5)
+            axes[0, 1].plot(r.t, np.hypot(r.state[:, 2], r.state[:, 3]), label=label)
+            axes[1, 0].plot(r.t, np.degrees(r.alpha), label=label)
+            axes[1, 1].plot(r.t, r.thrust, label=label)
         titles = (("X [m]", "-Z [m]", "position"), ("t [s]", "V [m/s]", "airspeed"),
                   ("t [s]", "alpha [deg]", "angle of attack"), ("t [s]", "F [N]", "thrust"))
         for ax, (xl, yl, title) in zip(axes.ravel(), titles):

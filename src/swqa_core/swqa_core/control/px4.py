@@ -178,7 +178,7 @@ class Px4Config:
                                  ge=0.0)
     FW_T_THR_INTEG: float = _p(0.02, "1/s", "TECS throttle integrator gain (PX4 default 0.02)",
                                ge=0.0)
-    FW_T_PTCH_DAMP: float = _p(0.1, "-", "TECS pitch damping (PX4 default 0.1)", ge=0.0)
+    FW_T_PTCH_DAMP: float = _p(0.1, "-", "TECS pitch damping (PX4 default 0.1)", 1.0, ge=0.0)
     FW_T_I_GAIN_PIT: float = _p(0.1, "1/s", "TECS pitch integrator gain (PX4 default 0.1)",
                                 ge=0.0)
     FW_T_STE_R_TC: float = _p(0.4, "s", "TECS total-energy-rate filter (PX4 default 0.4)",
