@@ -1,10 +1,12 @@
 """Recorder throughput: PlantState published at increasing rates into the recorder; what
-it receives, writes and loses, in messages/s and MB/s.
+it receives, writes and loses, in messages/s and MB/s. Then the player's timing: the
+golden bag played in timed mode at rate 1, how late its sends are against the schedule.
 
     python bench/record.py [--seconds 3] [--rates 1000,2000,5000,10000,20000]
 
 The publisher is a separate process pacing itself by the wall clock; "sustained" means
-every published message was written (no sequence gap, counts equal).
+every published message was written (no sequence gap, counts equal). The player's
+lateness depends on the machine's load (printed with it).
 """
 
 import argparse
@@ -62,12 +64,24 @@ def trial(rate, seconds):
         pub = json.loads(out.stdout.strip().splitlines()[-1])
         recorder.send(signal.SIGINT)
         recorder.wait(60)
-        text = recorder.output()
         recorder.stop()
-        report = json.loads(text.split("SWQA_RECORDER_REPORT ", 1)[1].splitlines()[0])
+        report = recorder.report()
         size = os.path.getsize(next(bag.glob("*.mcap")))
     topic = report["topics"]["/swqa/plant/state"]
     return pub, topic, report["lost"], size
+
+
+def playback_lateness():
+    """The player's report of the golden bag played timed at rate 1 (no subscriber)."""
+    golden = Path(__file__).resolve().parents[1] / "bags" / "golden" / "S2"
+    with domain_lease() as domain, tempfile.TemporaryDirectory() as tmp:
+        player = NodeProcess("player", "swqa_bag", "player", [
+            "-p", f"bag:={golden}", "-p", "mode:=timed", "-p", "rate:=1.0",
+            "-p", "min_subscribers:=0"], ros_env(domain), tmp)
+        player.wait(120)
+        report = player.report()
+        player.stop()
+    return report
 
 
 def main():
@@ -94,6 +108,11 @@ def main():
     if best:
         print(f"highest rate sustained without loss: {best[0]:.0f} PlantState/s "
               f"({best[1]:.2f} MB/s of CDR payload)")
+    r = playback_lateness()
+    print(f"timed playback of bags/golden/S2 at rate 1 (load average {os.getloadavg()[0]:.2f}):"
+          f" sends late by p50 {r['lateness_p50'] * 1e3:.3f} ms, p99 "
+          f"{r['lateness_p99'] * 1e3:.3f} ms, max {r['lateness_max'] * 1e3:.3f} ms, never "
+          f"early (min {r['lateness_min'] * 1e3:.3f} ms)")
 
 
 if __name__ == "__main__":

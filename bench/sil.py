@@ -23,7 +23,7 @@ import threading
 import time
 from pathlib import Path
 
-from swqa_core.cli.scenario import ros_params_yaml
+from swqa_graph.params_file import ros_params_yaml
 from swqa_core.scenario import load_scenario
 from swqa_graph.processes import NodeProcess, domain_lease, executable, proc_stat, ros_env
 
@@ -54,10 +54,8 @@ def fly(scenario, *plant_args, dds_profile=None, sets=()):
         plant.wait(600)
         for node in nodes:
             node.stop()
-        text = plant.output()
         plant.stop()
-    line = [x for x in text.splitlines() if x.startswith("SWQA_PLANT_SUMMARY ")][-1]
-    return json.loads(line.split(" ", 1)[1])
+        return plant.report()
 
 
 def swqa_run(scenario="S2"):

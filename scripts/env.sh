@@ -12,9 +12,10 @@ if [ -f "$_swqa_root/install/setup.bash" ]; then
   source "$_swqa_root/install/setup.bash"
   export AMENT_PREFIX_PATH="$AMENT_PREFIX_PATH:$VIRTUAL_ENV"
 fi
-# The command-line tools by name (swqa-run, swqa-reproduce, ...): the install space's
-# lib/<pkg> folders, where `ros2 run <pkg> <exe>` finds them on a full ROS install.
-for _swqa_pkg in swqa_bringup swqa_core; do
+# The command-line tools by name (swqa-run, swqa-reproduce, swqa-bag, ...): the install
+# space's lib/<pkg> folders of the packages with tools, where `ros2 run <pkg> <exe>` finds
+# them on a full ROS install.
+for _swqa_pkg in swqa_bringup swqa_core swqa_bag; do
   export PATH="$_swqa_root/install/$_swqa_pkg/lib/$_swqa_pkg:$PATH"
 done
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST

@@ -1,10 +1,9 @@
 """Helpers of the graph tests: fly a scenario through the real node processes."""
 
-import json
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from swqa_core.cli.scenario import ros_params_yaml
+from swqa_graph.params_file import ros_params_yaml
 from swqa_core.scenario import load_scenario
 from swqa_graph import topics
 
@@ -51,11 +50,9 @@ def start_graph(graph, scenario, *plant_args, state_subscribers=1, extra=(), pro
                        "-p", f"expected_state_subscribers:={state_subscribers}", *plant_args)
 
 
-def summary(process, tag="SWQA_PLANT_SUMMARY"):
-    for line in reversed(process.output().splitlines()):
-        if line.startswith(tag + " "):
-            return json.loads(line[len(tag) + 1:])
-    return None
+def summary(process):
+    """The report the node wrote when it ended (swqa_graph.reports), or None."""
+    return process.report()
 
 
 def wait_for_output(process, text, timeout, count=1):

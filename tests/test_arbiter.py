@@ -4,7 +4,9 @@ import math
 
 import pytest
 
-from swqa_plant.arbiter import CommandArbiter, Publisher, StartGate
+from swqa_plant.arbiter import CommandArbiter, Gate, GateVerdict, Publisher, StartGate
+
+WAIT, START = GateVerdict(Gate.WAIT), GateVerdict(Gate.START)
 
 OURS = Publisher(b"\x01" * 16, "/swqa_controller")
 OTHER = Publisher(b"\x02" * 16, "/intruder")
@@ -18,37 +20,39 @@ def gate(**kw):
 
 def test_gate_waits_for_every_condition_then_settles():
     g = gate()
-    assert g.check({"measured-state subscribers": 0}, [OURS], 0.1) == "wait"
-    assert g.check({"measured-state subscribers": 1}, [], 0.2) == "wait"
-    assert g.check({"measured-state subscribers": 1}, [OURS], 0.3) == "wait"   # settling
-    assert g.check({"measured-state subscribers": 1}, [OURS], 0.49) == "wait"
-    assert g.check({"measured-state subscribers": 1}, [OURS], 0.5) == "start"
+    assert g.check({"measured-state subscribers": 0}, [OURS], 0.1) == WAIT
+    assert g.check({"measured-state subscribers": 1}, [], 0.2) == WAIT
+    assert g.check({"measured-state subscribers": 1}, [OURS], 0.3) == WAIT   # settling
+    assert g.check({"measured-state subscribers": 1}, [OURS], 0.49) == WAIT
+    assert g.check({"measured-state subscribers": 1}, [OURS], 0.5) == START
 
 
 def test_gate_settle_restarts_when_a_condition_drops():
     g = gate()
     g.check({"measured-state subscribers": 1}, [OURS], 0.0)
     g.check({"measured-state subscribers": 0}, [OURS], 0.15)
-    assert g.check({"measured-state subscribers": 1}, [OURS], 0.25) == "wait"
-    assert g.check({"measured-state subscribers": 1}, [OURS], 0.45) == "start"
+    assert g.check({"measured-state subscribers": 1}, [OURS], 0.25) == WAIT
+    assert g.check({"measured-state subscribers": 1}, [OURS], 0.45) == START
 
 
 def test_gate_names_what_is_missing_at_the_timeout():
     verdict = gate().check({"measured-state subscribers": 0}, [], 5.5)
-    assert verdict.startswith("fail: graph incomplete after start_timeout")
-    assert "1 measured-state subscribers (have 0)" in verdict
-    assert "a publisher of the command topic" in verdict
+    assert verdict.state is Gate.FAIL
+    assert verdict.reason.startswith("graph incomplete after start_timeout")
+    assert "1 measured-state subscribers (have 0)" in verdict.reason
+    assert "a publisher of the command topic" in verdict.reason
 
 
 def test_gate_refuses_two_controllers_once_it_can_name_them():
     g = gate()
     unnamed = Publisher(OTHER.gid)
-    assert g.check({"measured-state subscribers": 1}, [OURS, unnamed], 0.1) == "wait"
+    assert g.check({"measured-state subscribers": 1}, [OURS, unnamed], 0.1) == WAIT
     verdict = g.check({"measured-state subscribers": 1}, [OURS, OTHER], 0.2)
-    assert verdict == ("fail: 2 publishers of the command topic (/intruder, /swqa_controller); "
-                       "exactly one controller may command the plant")
+    assert verdict == GateVerdict(Gate.FAIL, "2 publishers of the command topic (/intruder, "
+                                  "/swqa_controller); exactly one controller may command "
+                                  "the plant")
     late = g.check({"measured-state subscribers": 1}, [OURS, unnamed], 6.0)
-    assert "a node not yet named, GID 0202" in late
+    assert late.state is Gate.FAIL and "a node not yet named, GID 0202" in late.reason
 
 
 def lock_step(**kw):

@@ -368,5 +368,5 @@ def test_player_plays_what_a_truncated_bag_holds(graph, tmp_path):
     assert player.wait(30) == 0, player.output()[-1500:]
     out = player.output()
     assert f"recovered {n} messages" in out and "playing what was recovered" in out
-    sent = summary(player, "SWQA_PLAYER_REPORT")["sent"]
+    sent = summary(player)["sent"]
     assert sent == {t: sum(1 for r in ROWS[:n] if r[0] == t) for t in ("/text", "/value")}

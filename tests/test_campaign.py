@@ -18,7 +18,7 @@ import yaml
 from swqa_core.analysis.docblocks import stale_blocks
 from swqa_core.analysis.metrics import scenario_metrics
 from swqa_core.campaign.engine import METRICS
-from swqa_core.campaign.examples import EXAMPLES, blocks, run_examples
+from swqa_core.campaign.examples import EXAMPLES, blocks
 from swqa_core.campaign.report import (rank_correlation, upper_bound_no_events,
                                        wilson_interval, write_report)
 from swqa_core.campaign.results import CampaignDirectory, campaign_flight_scenario

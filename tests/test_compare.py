@@ -2,12 +2,10 @@
 graph flies the same numbers, and docs/baselines.md is current."""
 
 import json
-import re
 import os
+import re
 import subprocess
 from pathlib import Path
-
-import pytest
 
 from metric_checks import metric_differences
 from swqa_core.analysis.comparison import blocks, compare, sensitivity

@@ -18,31 +18,70 @@ HERE = Path(__file__).resolve().parent
 SENTINEL = 123.456   # the foreign controller's thrust (tests/foreign_controller.py)
 
 
-@pytest.mark.parametrize("package,exe,args,message", [
-    ("swqa_plant", "plant_node", ["-p", "aircraft.mass:=-1.0"], "aircraft.mass"),
-    ("swqa_plant", "plant_node", ["-p", "mode:=fast"], "parameter mode"),
-    ("swqa_plant", "plant_node", ["-p", "simulation.control_rate:=300.0"],
+ORIGIN = "(ROS parameter of {})"
+
+
+@pytest.mark.parametrize("package,exe,node,args,message", [
+    ("swqa_plant", "plant_node", "swqa_plant", ["-p", "aircraft.mass:=-1.0"],
+     "aircraft.mass = -1.0 {origin}: must be > 0"),
+    ("swqa_plant", "plant_node", "swqa_plant", ["-p", "mode:=fast"],
+     "mode = 'fast' {origin}: unknown; valid: lock_step, realtime"),
+    ("swqa_plant", "plant_node", "swqa_plant", ["-p", "command_timeout:=0.0"],
+     "command_timeout = 0.0 {origin}: must be > 0"),
+    ("swqa_plant", "plant_node", "swqa_plant", ["-p", "simulation.control_rate:=300.0"],
      "simulation.plant_rate (1000) must be a whole multiple of simulation.control_rate (300)"),
-    ("swqa_plant", "plant_node", ["-p", "path.t_N:=5"], "parameter path.t_N"),   # int, not double
-    ("swqa_plant", "plant_node", ["-p", "path.tN:=5.0"],
+    ("swqa_plant", "plant_node", "swqa_plant", ["-p", "path.t_N:=five"],
+     "path.t_N = 'five' {origin}: must be a number"),
+    ("swqa_plant", "plant_node", "swqa_plant", ["-p", "path.tN:=5.0"],
      "unknown parameter path.tN (did you mean path.t_N,"),
-    ("swqa_reference", "reference_node", ["-p", "path.t_N:=0.0"], "path.t_N = 0.0"),
-    ("swqa_reference", "reference_node", ["-p", "mode:=lock_step"], "unknown parameter mode"),
-    ("swqa_controller", "controller_node", ["-p", "filter.rho_x:=-4.25"], "filter.rho_x"),
-    ("swqa_controller", "controller_node", ["-p", "design.Q0:=[1.0, 1.0]"],
-     "design.Q0 = [1.0, 1.0] (ROS parameter): must have 6 values"),
-    ("swqa_controller", "controller_node", ["-p", "scenario:=no_such_scenario"], "scenario"),
-    ("swqa_bag", "recorder", ["-p", "compression:=rar", "-p", "bag:=/tmp/x"], "compression"),
-    ("swqa_bag", "recorder", ["-p", "batch_period:=2.0", "-p", "bag:=/tmp/x"],
-     "parameter batch_period must be in [0, min(flush_period, 1 s)], got 2.0"),
-    ("swqa_bag", "recorder", ["-p", "bag:=/tmp/x", "-p", "path.t_N:=5.0"],
+    ("swqa_reference", "reference_node", "swqa_reference", ["-p", "path.t_N:=0.0"],
+     "path.t_N = 0.0 {origin}: must be > 0"),
+    ("swqa_reference", "reference_node", "swqa_reference", ["-p", "mode:=lock_step"],
+     "unknown parameter mode"),
+    ("swqa_controller", "controller_node", "swqa_controller", ["-p", "filter.rho_x:=-4.25"],
+     "filter.rho_x = -4.25 {origin}: must be > 0"),
+    ("swqa_controller", "controller_node", "swqa_controller", ["-p", "design.Q0:=[1.0, 1.0]"],
+     "design.Q0 = [1.0, 1.0] {origin}: must have 6 values"),
+    ("swqa_controller", "controller_node", "swqa_controller",
+     ["-p", "scenario:=no_such_scenario"], "scenario = 'no_such_scenario' {origin}"),
+    ("swqa_controller", "controller_node", "swqa_controller",
+     ["-p", "enforce_stability:=maybe"],
+     "enforce_stability = 'maybe' {origin}: must be true or false"),
+    ("swqa_bag", "recorder", "swqa_recorder", ["-p", "compression:=rar", "-p", "bag:=/tmp/x"],
+     "compression = 'rar' {origin}: unknown; valid: none, lz4, zstd"),
+    ("swqa_bag", "recorder", "swqa_recorder", ["-p", "batch_period:=2.0", "-p", "bag:=/tmp/x"],
+     "batch_period = 2.0 {origin}: must be <= 1"),
+    ("swqa_bag", "recorder", "swqa_recorder", ["-p", "chunk_size:=10"],
+     "chunk_size = 10 {origin}: must be >= 1024"),
+    ("swqa_bag", "recorder", "swqa_recorder", ["-p", "flush_period:=1.0"],
+     "bag is required"),
+    ("swqa_bag", "recorder", "swqa_recorder", ["-p", "bag:=/tmp/x", "-p", "path.t_N:=5.0"],
      "unknown parameter path.t_N"),
+    ("swqa_bag", "player", "swqa_player", ["-p", "bag:=/tmp/x", "-p", "mode:=fast"],
+     "mode = 'fast' {origin}: unknown; valid: timed, lock_step"),
+    ("swqa_bag", "player", "swqa_player", ["-p", "bag:=/tmp/x", "-p", "rate:=0.0"],
+     "rate = 0.0 {origin}: must be > 0"),
+    ("swqa_bag", "player", "swqa_player", ["-p", "bag:=/tmp/x", "-p", "remap:=['/a']"],
+     "remap: '/a' is not '/from:=/to' (remap from ROS parameter of swqa_player)"),
+    ("swqa_link", "link_relay", "swqa_link", ["-p", "input:=/a", "-p", "output:=/b",
+                                              "-p", "loss:=1.5"],
+     "loss = 1.5 {origin}: must be <= 1"),
+    ("swqa_link", "link_relay", "swqa_link", ["-p", "input:=/a", "-p", "output:=/b",
+                                              "-p", "delay:=0.01"],
+     "delay is a realtime parameter [s]; in lock_step the delay is delay_ticks (delay from "
+     "ROS parameter of swqa_link"),
+    ("swqa_link", "link_relay", "swqa_link", ["-p", "input:=/a", "-p", "output:=/b",
+                                              "-p", "mode:=rt"],
+     "mode = 'rt' {origin}: unknown; valid: lock_step, realtime"),
 ])
-def test_invalid_parameter_stops_the_node(graph, package, exe, args, message):
-    node = graph.start("node", package, exe, *args)
-    assert node.wait(30) == ExitCode.BAD_INPUT
-    out = node.output()
-    assert "error" in out and message in out and "Traceback" not in out, out[-1500:]
+def test_invalid_parameter_stops_the_node(graph, package, exe, node, args, message):
+    """Every node: exit 2 and one line naming the parameter, its value and its origin."""
+    process = graph.start("node", package, exe, *args)
+    assert process.wait(30) == ExitCode.BAD_INPUT
+    out = process.output()
+    lines = [line for line in out.splitlines() if "error" in line]
+    assert len(lines) == 1 and "Traceback" not in out, out[-1500:]
+    assert message.format(origin=ORIGIN.format(node)) in lines[0], lines[0]
 
 
 def test_controller_refuses_a_design_that_violates_iv4(graph):

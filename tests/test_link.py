@@ -33,7 +33,7 @@ def relay(graph, *params):
 
 
 def report(process):
-    return summary(process, "SWQA_LINK_REPORT")
+    return summary(process)
 
 
 # -- the models, without ROS ---------------------------------------------------------------
@@ -79,7 +79,7 @@ def test_link_failures_only_for_what_was_not_asked():
 @pytest.mark.parametrize("text,realtime,message", [
     ("measured:delay=0.01", False, "need --realtime; in lock-step the delay is delay_ticks"),
     ("measured:delay_ticks=2", True, "in real time the delay is delay=SECONDS"),
-    ("state:delay_ticks=2", False, "unknown link 'state'; valid: measured, command"),
+    ("state:delay_ticks=2", False, "link 'state': unknown; valid: measured, command"),
     ("measured:loss=5", False, "loss must be in [0, 1]"),
     ("measured:delay=0.01,jitter=0.02", True, "jitter must not exceed delay"),
     ("measured:reorder=maybe", True, "expected true or false"),
@@ -154,17 +154,18 @@ def test_runner_refuses_a_bad_link(tmp_path):
 
 
 @pytest.mark.parametrize("params,message", [
-    (["input:=/a"], "parameter output is required"),
-    (["input:=/a", "output:=/a"], "parameters input and output are the same topic /a"),
-    (["input:=/a", "output:=/b", "loss:=1.5"], "parameter loss"),
-    (["input:=/a", "output:=/b", "delay_ticks:=-1"], "parameter delay_ticks"),
-    (["input:=/a", "output:=/b", "mode:=fast"], "parameter mode must be one of"),
-    (["input:=/a", "output:=/b", "mode:=realtime", "delay:=1"], "parameter delay"),  # int
-    (["input:=/a", "output:=/b", "delay:=0.01"], "parameter delay is a realtime parameter"),
-    (["input:=/a", "output:=/b", "reorder:=true"], "parameter reorder needs mode realtime"),
+    (["input:=/a"], "output is required (a topic name)"),
+    (["input:=/a", "output:=/a"], "input and output are the same topic /a"),
+    (["input:=/a", "output:=/b", "loss:=1.5"], "loss = 1.5 (ROS parameter of swqa_link)"),
+    (["input:=/a", "output:=/b", "delay_ticks:=-1"], "delay_ticks = -1 (ROS parameter"),
+    (["input:=/a", "output:=/b", "mode:=fast"], "mode = 'fast' (ROS parameter of swqa_link): "
+                                                "unknown; valid: lock_step, realtime"),
+    (["input:=/a", "output:=/b", "mode:=realtime", "delay:=-1"], "delay = -1 (ROS parameter"),
+    (["input:=/a", "output:=/b", "delay:=0.01"], "delay is a realtime parameter"),
+    (["input:=/a", "output:=/b", "reorder:=true"], "reorder needs mode realtime"),
     (["input:=/a", "output:=/b", "mode:=realtime", "delay:=0.01", "jitter:=0.02"],
-     "parameter jitter (0.02 s) must not exceed delay"),
-    (["input:=/a", "output:=/b", "type:=std_msgs/msg/Nope"], "parameter type"),
+     "jitter (0.02 s) must not exceed delay"),
+    (["input:=/a", "output:=/b", "type:=std_msgs/msg/Nope"], "type = 'std_msgs/msg/Nope'"),
     (["input:=/a", "output:=/b", "delay_tick:=1"], "unknown parameter delay_tick"),
 ])
 def test_relay_refuses_bad_parameters(graph, params, message):

@@ -140,10 +140,14 @@ def test_swqa_scenario_show_and_params(tmp_path):
                          capture_output=True, text=True, check=True).stdout
     assert load_scenario(yaml.safe_load(out)).aircraft.mass == 1.7
     assert "#   aircraft.mass: --set aircraft.mass=1.7" in out
-    params = yaml.safe_load(subprocess.run([exe, "params", "S2"], capture_output=True,
-                                           text=True, check=True).stdout)
+    tool = str(executable("swqa_bringup", "swqa-params"))
+    params = yaml.safe_load(subprocess.run([tool, "S2", "--set", "aircraft.mass=1.7"],
+                                           capture_output=True, text=True, check=True).stdout)
     p = params["/**"]["ros__parameters"]
     assert p["scenario"] == "" and p["filter"]["enabled"] is True
+    assert p["aircraft"]["mass"] == 1.7 and p["design"]["aircraft"]["mass"] == 1.7
+    moved = subprocess.run([exe, "params", "S2"], capture_output=True, text=True)
+    assert moved.returncode == 2 and "swqa-params" in moved.stderr
     bad = subprocess.run([exe, "show", "S2", "--set", "path.t_N=0"], capture_output=True,
                          text=True)
     assert bad.returncode == 2 and "path.t_N = 0" in bad.stderr and "Traceback" not in bad.stderr

@@ -2,7 +2,6 @@
 by SIGINT loses nothing received; SIGKILL leaves a file readable to its last chunk."""
 
 import dataclasses
-import json
 import os
 import signal
 import subprocess
@@ -121,7 +120,7 @@ def test_sigint_mid_run_keeps_everything_received(graph, probe, tmp_path):
     before = {t: [m.sequence for m in msgs] for t, msgs in received.items()}
     recorder.send(signal.SIGINT)
     assert recorder.wait(20) == 0
-    report = summary(recorder, "SWQA_RECORDER_REPORT")
+    report = summary(recorder)
     contents = read_bag(bag)
     assert not contents.recovered
     for topic, seqs in before.items():
@@ -165,6 +164,6 @@ def test_topic_that_never_appears(graph, tmp_path):
     assert recorder.wait(20) == 0
     out = recorder.output()
     assert "/swqa/never: no publisher ever appeared" in out
-    report = json.loads(out.split("SWQA_RECORDER_REPORT ", 1)[1].splitlines()[0])
+    report = summary(recorder)
     assert report["missing"] == ["/swqa/never"]
     assert read_bag(bag).messages == {}

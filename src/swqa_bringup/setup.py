@@ -22,5 +22,7 @@ setup(
         "swqa-report = swqa_bringup.report:main",
         "swqa-latency = swqa_bringup.latency_report:main",
         "swqa-compare = swqa_bringup.compare:main",
+        "swqa-params = swqa_bringup.params:main",
+        "graph_container = swqa_bringup.container:main",
     ]},
 )

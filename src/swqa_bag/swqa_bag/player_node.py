@@ -9,7 +9,8 @@ Messages go out in log-time order across topics. ``topics`` selects (default: ev
 topic but /clock), ``remap`` renames (``["/from:=/to"]``), ``clock`` also plays the bag's
 /clock. Before the first message the player waits for ``min_subscribers`` subscribers on
 every played topic (at most ``wait_timeout`` seconds). Each topic is offered with the QoS
-the bag recorded for it. At the end it prints a report and exits 0.
+the bag recorded for it. At the end it writes a report (messages sent per topic, unacked,
+wall time) to the file its ``report`` parameter names, and exits 0.
 
 A bag that cannot be read stops the player at start: exit 2 and one line naming the file
 and the problem. A truncated or damaged one (its recorder killed, say) is played up to
@@ -23,19 +24,18 @@ from pathlib import Path
 
 from rclpy.duration import Duration
 from rclpy.executors import SingleThreadedExecutor
-from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from swqa_bag.bag_reader import BagError, read_raw
 from swqa_bag.recorder_node import message_class
+from swqa_bag.settings import PlayerSettings
 from swqa_core.errors import ParameterError
-from swqa_graph.parameters import declare
+from swqa_graph.parameters import SwqaNode, declare_node_parameters
 from swqa_graph.processes import project_dds_profile
+from swqa_graph.reports import write_report
 from swqa_graph.spin import exit_now, run_node
 
 __all__ = ["PlayerNode", "main", "qos_from_profiles"]
-
-MODES = ("timed", "lock_step")
 
 
 def qos_from_profiles(profiles):
@@ -51,35 +51,20 @@ def qos_from_profiles(profiles):
                     else DurabilityPolicy.VOLATILE))
 
 
-class PlayerNode(Node):
-    def __init__(self):
-        super().__init__("swqa_player")
-        bag = declare(self, "bag", "", "bag directory (or .mcap file) to play")
-        self.mode = declare(self, "mode", "timed", "timed (recorded timing x rate) or lock_step")
-        self.rate = declare(self, "rate", 1.0, "[-] playback speed factor in timed mode")
-        wanted = declare(self, "topics", [""], "topics to play (default: all but /clock)")
-        remaps = declare(self, "remap", [""], "renames, as '/from:=/to'")
-        self.clock = declare(self, "clock", False, "also play the bag's /clock")
-        self.min_subscribers = declare(self, "min_subscribers", 1,
-                                       "[-] subscribers each topic needs before the start")
-        self.wait_timeout = declare(self, "wait_timeout", 30.0, "[s] longest wait for them")
-        self.ack_timeout = declare(self, "ack_timeout", 5.0, "[s] lock_step: longest wait for acks")
-        if not bag:
-            raise ParameterError("parameter bag is required")
-        if self.mode not in MODES:
-            raise ParameterError(f"parameter mode {self.mode!r} unknown; valid: {', '.join(MODES)}")
-        if not (isinstance(self.rate, (int, float)) and self.rate > 0):
-            raise ParameterError(f"parameter rate must be positive, got {self.rate!r}")
-        renames = {}
-        for item in (r for r in remaps if r):
-            if ":=" not in item:
-                raise ParameterError(f"parameter remap: {item!r} is not '/from:=/to'")
-            src, dst = item.split(":=", 1)
-            renames[src] = dst
+class PlayerNode(SwqaNode):
+    def __init__(self, **node_options):
+        super().__init__("swqa_player", **node_options)
+        self.settings = st = declare_node_parameters(self, PlayerSettings,
+                                                     scenario=False).settings
+        bag = st.bag
+        self.mode, self.rate, self.clock = st.mode, st.rate, st.clock
+        self.min_subscribers, self.wait_timeout = st.min_subscribers, st.wait_timeout
+        self.ack_timeout = st.ack_timeout
+        wanted, renames = st.topics, st.renames()
         try:
             self.contents = read_raw(bag)
         except BagError as exc:            # names the file and the problem
-            raise ParameterError(f"parameter bag: {exc}") from None
+            raise ParameterError(f"bag = {bag!r}: {exc}") from None
         if self.contents.recovery:
             self.get_logger().warning(f"bag {self.contents.file}: {self.contents.recovery}; "
                                       "playing what was recovered")
@@ -89,7 +74,8 @@ class PlayerNode(Node):
             selected.append("/clock")
         missing = [t for t in selected if t not in self.contents.types]
         if missing:
-            raise ParameterError(f"parameter topics: not in the bag: {', '.join(missing)}")
+            raise ParameterError(f"topics = {list(wanted)}: not in the bag: "
+                                 f"{', '.join(missing)}")
         self.topic_publishers = {}
         for topic in selected:
             qos = qos_from_profiles(self.contents.qos.get(topic))
@@ -97,13 +83,14 @@ class PlayerNode(Node):
             try:
                 cls = message_class(type_name)
             except (ImportError, AttributeError, ValueError):
-                raise ParameterError(f"parameter bag: {self.contents.file}: {topic} has type "
+                raise ParameterError(f"bag = {bag!r}: {self.contents.file}: {topic} has type "
                                      f"{type_name!r}, not an installed message type") from None
             self.topic_publishers[topic] = self.create_publisher(
                 cls, renames.get(topic, topic), qos)
         self.queue = [m for m in self.contents.messages if m[0] in self.topic_publishers]
         self.sent = {t: 0 for t in selected}
         self.unacked = 0
+        self.lateness = []      # [s] timed: how long after its due time each message went
         self.get_logger().info(f"playing {len(self.queue)} messages of {', '.join(selected)} "
                                f"({self.mode}, rate {self.rate:g})")
 
@@ -134,6 +121,7 @@ class PlayerNode(Node):
                     if now >= due:
                         break
                     time.sleep(min(due - now, 0.002))
+                self.lateness.append(time.monotonic() - due)
             pub = self.topic_publishers[topic]
             pub.publish(data)
             self.sent[topic] += 1
@@ -142,7 +130,17 @@ class PlayerNode(Node):
         self.wall = time.monotonic() - start_wall
 
     def report(self):
-        return {"sent": self.sent, "unacked": self.unacked, "wall_time": getattr(self, "wall", 0.0)}
+        """Messages sent per topic, unacknowledged ones (lock_step), the wall time [s];
+        in timed mode the lateness of the sends against the schedule [s]: never negative
+        (no message goes early), its median, p99 and max (the machine's load decides)."""
+        out = {"sent": self.sent, "unacked": self.unacked,
+               "wall_time": getattr(self, "wall", 0.0)}
+        if self.lateness:
+            late = sorted(self.lateness)
+            out.update(lateness_min=late[0], lateness_p50=late[len(late) // 2],
+                       lateness_p99=late[min(len(late) - 1, int(0.99 * len(late)))],
+                       lateness_max=late[-1])
+        return out
 
 
 def play_once(node, executor):
@@ -150,7 +148,7 @@ def play_once(node, executor):
     node.play(executor)
     report = node.report()
     node.get_logger().info("done: " + json.dumps(report))
-    print("SWQA_PLAYER_REPORT " + json.dumps(report), flush=True)
+    write_report(node.settings.report, report)
     end = time.monotonic() + 0.3   # reliable samples still on their way to late readers
     while time.monotonic() < end:
         executor.spin_once(timeout_sec=0.05)

@@ -5,20 +5,24 @@ to what the publishers offer (reliable and transient-local when they all are), a
 once every subscription has matched, publishes a latched ``/swqa/recorder/ready`` so the
 plant can start: nothing is missed at the beginning.
 
-Its subscriptions are swqa_graph.rcl_reader RawReaders sharing one Wakeup, read by a
-loop of its own rather than an executor: each message comes with its receive and send
-times (the log and publish times of the bag), and after each wake-up the loop takes every
-pending message of every topic, at a fraction of an executor's cost per message
-(bench/record.py), which matters on a lock-step's two cores. Once recording it takes in
-batches, ``batch_period`` apart: a third less CPU per lock-step tick than waking for each
-message (bench/sil.py prints the CPU per tick).
+Its subscriptions are swqa_graph.rcl_reader RawReaders, and it is a loop node
+(swqa_graph.container), alone or composed with the graph's nodes in one process: each
+message comes with its receive and send times (the log and publish times of the bag),
+and each take drains every pending message of every topic, at a fraction of an
+executor's cost per message (bench/record.py), which matters on a lock-step's two cores.
+Once recording it takes in batches, ``batch_period`` apart, its readers on a Wakeup of
+their own that the loop does not wait on: a third less CPU per lock-step tick than waking
+for each message (bench/sil.py prints the CPU per tick). With ``batch_period`` 0 they
+share the loop's Wakeup and each message is taken as it comes.
 
 SIGINT or SIGTERM: it keeps taking the messages received before the signal (each
 topic's queue is drained until a message received after the signal shows up on it, or
 none has come for ``drain_idle`` seconds; at most ``drain_max``), writes them, closes the
-MCAP file and writes metadata.yaml, then prints a report (per topic: received, written,
+MCAP file and writes metadata.yaml, then writes a report (per topic: received, written,
 lost sequence numbers; topics that never appeared; whether every node announced the same
-scenario) and exits 0.
+scenario; the error, when the bag could not be written) to the file its ``report``
+parameter names, and exits 0; 1 when the bag could not be written (a full disk: what was
+written before stays readable, swqa-bag reindex completes it).
 
 The resolved scenario the nodes announce on /swqa/scenario is recorded like any topic and
 also stored, with the project version, in metadata.yaml's custom_data
@@ -30,19 +34,21 @@ import importlib
 import json
 import time
 
-import rclpy
-from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Bool
 
-from swqa_bag.bag_writer import COMPRESSIONS, BagWriter, qos_profile_dict
+from swqa_bag.bag_writer import BagWriter, qos_profile_dict
+from swqa_bag.settings import RecorderSettings
 from swqa_core.errors import ParameterError
 from swqa_core.version import project_version
 from swqa_graph import topics
 from swqa_graph.cdr import CdrCodec, MalformedMessage
-from swqa_graph.parameters import declare, reject_undeclared
+from swqa_graph.container import LoopNode
+from swqa_graph.exit_codes import ExitCode
+from swqa_graph.parameters import SwqaNode, declare_node_parameters
 from swqa_graph.rcl_reader import RawReader, Wakeup
-from swqa_graph.spin import exit_now, run_node, stop_requested
+from swqa_graph.reports import write_report
+from swqa_graph.spin import loop_main
 
 # Types whose messages carry a ``sequence`` (one per tick): the recorder checks each
 # topic of these for gaps as it records.
@@ -64,43 +70,28 @@ def message_class(type_name):
     return getattr(importlib.import_module(f"{package}.msg"), name)
 
 
-class RecorderNode(Node):
-    def __init__(self):
-        super().__init__("swqa_recorder")
-        self.topic_names = list(declare(self, "topics", list(topics.GRAPH_TOPICS),
-                                        "topics to record (default: every topic of the graph)"))
-        bag = declare(self, "bag", "", "output bag directory (created; must not exist)")
-        chunk_size = declare(self, "chunk_size", 64 * 1024,
-                             "[bytes] MCAP chunk size: the most a SIGKILL can lose")
-        compression = declare(self, "compression", "lz4", "chunk compression: none, lz4, zstd")
-        self.flush_period = declare(self, "flush_period", 0.5,
-                                    "[s] a chunk is closed at least this often")
-        self.drain_idle = declare(self, "drain_idle", 0.05,
-                                  "[s] on stop, quiet time that ends the drain")
-        self.drain_max = declare(self, "drain_max", 5.0, "[s] on stop, longest drain")
-        self.batch_period = declare(
-            self, "batch_period", 0.01,
-            "[s] once recording, wait this long after a take before the next: one wake-up "
-            "per batch, not per message (0: take each message as it comes)")
-        reject_undeclared(self)
-        if not bag:
-            raise ParameterError("parameter bag is required (the output bag directory)")
-        if compression not in COMPRESSIONS:
-            raise ParameterError(f"parameter compression {compression!r} unknown; valid: "
-                                 f"{', '.join(COMPRESSIONS)}")
-        if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1024:
-            raise ParameterError(f"parameter chunk_size must be an integer >= 1024, got {chunk_size!r}")
-        if not 0.0 <= self.batch_period <= min(self.flush_period, 1.0):
-            raise ParameterError(f"parameter batch_period must be in [0, min(flush_period, "
-                                 f"1 s)], got {self.batch_period!r}")
-        if not self.topic_names or any(not t.startswith("/") for t in self.topic_names):
-            raise ParameterError("parameter topics must list absolute topic names")
+class RecorderNode(SwqaNode, LoopNode):
+    def __init__(self, wakeup=None, **node_options):
+        super().__init__("swqa_recorder", **node_options)
+        self.settings = st = declare_node_parameters(self, RecorderSettings,
+                                                     scenario=False).settings
+        self.topic_names = list(st.topics)
+        self.flush_period, self.drain_idle = st.flush_period, st.drain_idle
+        self.drain_max, self.batch_period = st.drain_max, st.batch_period
         try:
-            self.writer = BagWriter(bag, chunk_size=chunk_size, compression=compression)
+            self.writer = BagWriter(st.bag, chunk_size=st.chunk_size,
+                                    compression=st.compression)
         except FileExistsError as exc:
-            raise ParameterError(f"parameter bag: {exc}") from None
+            raise ParameterError(f"bag = {st.bag!r}: {exc}") from None
+        except OSError as exc:
+            raise ParameterError(f"bag = {st.bag!r}: cannot create it: {exc}") from None
+        self.error = None             # why the bag could not be written, once it could not
         self.version = project_version()     # now, not on the way out (git describe)
-        self.wakeup = Wakeup()
+        self.own_wakeup = wakeup is None or self.batch_period > 0
+        self.wakeup = Wakeup() if self.own_wakeup else wakeup
+        now = time.monotonic()
+        self.next_discovery, self.next_flush, self.next_take = now, now + self.flush_period, now
+        self.complete = False
         self.readers = {}             # topic -> RawReader
         self.handlers = {}
         self.received = {t: 0 for t in self.topic_names}
@@ -112,7 +103,7 @@ class RecorderNode(Node):
         self.last_wall = {}           # topic -> monotonic time of its last message
         self.ready_sent = False
         self.ready_pub = self.create_publisher(Bool, topics.RECORDER_READY, topics.LATCHED_QOS)
-        self.get_logger().info(f"recording {', '.join(self.topic_names)} to {bag}")
+        self.get_logger().info(f"recording {', '.join(self.topic_names)} to {st.bag}")
 
     # -- discovery --------------------------------------------------------------------
     def discover(self):
@@ -157,7 +148,12 @@ class RecorderNode(Node):
                 self.after_stop.add(topic)
                 return
             self.received[topic] += 1
-            self.writer.write(topic, data, received_ns, source_ns, self.received[topic])
+            if self.error is None:
+                try:
+                    self.writer.write(topic, data, received_ns, source_ns,
+                                      self.received[topic])
+                except OSError as exc:
+                    self.write_failed(exc)
             if codec is None:
                 return
             try:
@@ -170,6 +166,21 @@ class RecorderNode(Node):
             except MalformedMessage as exc:
                 self.get_logger().warning(f"{topic}: a message that is not {type_name}: {exc}")
         return on_message
+
+    def write_failed(self, exc):
+        """The bag cannot be written (a full disk, say): say so once, keep counting what
+        arrives, and end with the error in the report (exit 1)."""
+        if self.error is None:
+            self.error = f"cannot write {self.writer.bag_dir}: {exc}"
+            self.get_logger().error(f"{self.error}; recording stops, the bag keeps what "
+                                    f"was written before")
+
+    def flush(self):
+        if self.error is None:
+            try:
+                self.writer.flush()
+            except OSError as exc:
+                self.write_failed(exc)
 
     def take_pending(self):
         """Take and record every message already waiting in the subscriptions."""
@@ -213,7 +224,47 @@ class RecorderNode(Node):
                            for t in self.topic_names},
                 "lost": {t: n for t, n in self.lost.items() if n},
                 "missing": [t for t in self.topic_names if t not in self.readers],
-                "scenarios": len(self.scenarios)}
+                "scenarios": len(self.scenarios), "error": self.error}
+
+    # -- the loop (swqa_graph.container) ----------------------------------------------
+    def take(self):
+        """Take what is waiting; once recording in batches, only every batch_period."""
+        if self.batch_period > 0:
+            now = time.monotonic()
+            if now < self.next_take:
+                return 0
+            self.next_take = now + self.batch_period
+        return self.take_pending()
+
+    def due(self):
+        times = [self.next_flush]
+        if not self.complete:
+            times.append(self.next_discovery)
+        if self.batch_period > 0:
+            times.append(self.next_take)
+        return min(times)
+
+    def on_time(self, now):
+        if not self.complete and now >= self.next_discovery:
+            self.complete = self.discover()
+            self.next_discovery = now + _DISCOVERY_POLL
+        if now >= self.next_flush:
+            self.flush()
+            self.next_flush = now + self.flush_period
+
+    def stop(self):
+        """Drain what came before the stop signal, close the bag, write the report."""
+        self.begin_stop()
+        while not self.drained():
+            if not self.take_pending():
+                self.wakeup.wait(time.monotonic() + 0.01)
+        self.close()
+        report = self.report()
+        for topic in report["missing"]:
+            self.get_logger().warning(f"{topic}: no publisher ever appeared; nothing recorded")
+        self.get_logger().info("stopped: " + json.dumps(report))
+        write_report(self.settings.report, report)
+        self.exit_code = ExitCode.FAILED if self.error else ExitCode.OK
 
     def close(self):
         if self.writer.closed:
@@ -225,54 +276,23 @@ class RecorderNode(Node):
             stored = {"swqa.resolved_scenario": self.scenarios[0],
                       "swqa.version": self.version, "swqa.layout": "2"}
             self.writer.custom_data.update(stored)
-            self.writer.add_metadata("swqa", stored)
-        self.writer.close()
+        try:
+            if self.scenarios and self.error is None:
+                self.writer.add_metadata("swqa", stored)
+            self.writer.close()
+        except OSError as exc:
+            self.write_failed(exc)
         for reader in self.readers.values():
             reader.close()
-        self.wakeup.close()
+        if self.own_wakeup:
+            self.wakeup.close()
 
 
 _DISCOVERY_POLL = 0.02   # [s] how often the graph is asked for new publishers
 
 
-def record_until_signal(node, executor):
-    """Record until SIGINT/SIGTERM, drain, close the bag, print the report."""
-    now = time.monotonic()
-    next_discovery, next_flush = now, now + node.flush_period
-    complete = False
-    while not stop_requested() and rclpy.ok():
-        now = time.monotonic()
-        if now >= next_discovery and not complete:
-            executor.spin_once(timeout_sec=0)       # parameter services, nothing else
-            complete = node.discover()
-            next_discovery = now + _DISCOVERY_POLL
-        if now >= next_flush:
-            node.writer.flush()
-            next_flush = now + node.flush_period
-        if node.take_pending():
-            # Nothing waits on the recorder: its readers' histories hold every sample
-            # while it sleeps, and fewer wake-ups leave the two cores to the loop.
-            if complete and node.batch_period > 0:
-                time.sleep(node.batch_period)
-        else:
-            deadline = next_flush if complete else min(next_flush, next_discovery)
-            node.wakeup.wait(min(deadline, time.monotonic() + 0.05))
-    node.begin_stop()
-    while not node.drained():
-        if not node.take_pending():
-            node.wakeup.wait(time.monotonic() + 0.01)
-    node.close()
-    report = node.report()
-    for topic in report["missing"]:
-        node.get_logger().warning(f"{topic}: no publisher ever appeared; nothing recorded")
-    node.get_logger().info("stopped: " + json.dumps(report))
-    print("SWQA_RECORDER_REPORT " + json.dumps(report), flush=True)
-    return 0
-
-
 def main(args=None):
-    exit_now(run_node(RecorderNode, args=args, name="recorder",
-                              body=record_until_signal))
+    loop_main(RecorderNode, "recorder", args=args)
 
 
 if __name__ == "__main__":

@@ -24,7 +24,7 @@ from pathlib import Path
 
 from swqa_bag.bag_reader import read_bag
 from swqa_bringup.bag_flight import bag_scenario
-from swqa_core.cli.scenario import ros_params_yaml
+from swqa_graph.params_file import ros_params_yaml
 from swqa_core.errors import SwqaError
 from swqa_graph import topics
 from swqa_graph.exit_codes import ExitCode

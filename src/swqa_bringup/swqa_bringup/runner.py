@@ -2,13 +2,14 @@
 
     swqa-run S2 [--bag NAME] [--realtime] [--set section.key=value ...] [--domain N]
                 [--controller PACKAGE:EXECUTABLE | --controller PATH]
-                [--link measured|command:KEY=VALUE,... ...]
+                [--link measured|command:KEY=VALUE,... ...] [--composed [nodes|all]]
     swqa-run --from-campaign DIR --flight K [the same options]
 
 Resolves the scenario once (or takes a campaign flight's resolved scenario: what the
 campaign flew offline) and hands every node the same resolved parameters file;
 starts the recorder, reference, controller and plant as separate processes from their
-installed executables (what ``ros2 run`` starts), with loopback-only discovery, on a
+installed executables (what ``ros2 run`` starts; ``--composed``: the reference, the
+controller and the plant in one process, graph_container), with loopback-only discovery, on a
 ROS_DOMAIN_ID of the run's own (``--domain``, or an explicitly set ROS_DOMAIN_ID, is
 honoured; otherwise a free one is leased, and printed, so you can watch the run live);
 stops the nodes with SIGINT at the end; reads the bag back (mcap, no ROS), checks that
@@ -33,35 +34,29 @@ import argparse
 import importlib
 import json
 import os
-import re
 import shutil
 import subprocess
 import sys
 import time
+from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
 
-from swqa_core.cli.scenario import ros_params_yaml
 from swqa_core.errors import SwqaError
 from swqa_core.scenario import load_scenario, nested, to_yaml
 from swqa_graph import names
 from swqa_graph.domains import DomainBusy, domain_lease
 from swqa_graph.exit_codes import ExitCode
+from swqa_graph.params_file import ros_params_yaml
 from swqa_graph.processes import (NodeProcess, clean_shared_memory, executable,
                                   resolve_executable, ros_env, stop_together)
+from swqa_graph.reports import parse_progress, read_report
 from swqa_link.links import (explained_rejections, explained_topics, link_failures,
                              link_summary_lines, parse_links)
 
 __all__ = ["main", "run_scenario", "RunResult", "explicit_domain"]
 
 _POLL = 0.02       # [s] how often the runner looks at its nodes
-
-
-def _last_line(text, tag):
-    for line in reversed(text.splitlines()):
-        if line.startswith(tag + " "):
-            return json.loads(line[len(tag) + 1:])
-    return None
 
 
 class RunResult:
@@ -95,18 +90,51 @@ def explicit_domain(value=None):
     return int(env) if env else None
 
 
-def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None,
-                 log_dir=None, stop_grace=10.0, controller=None, domain=None, say=print,
-                 links=(), node_process=NodeProcess):
-    """Fly the resolved ``scenario`` through the graph into ``bag_dir``; a RunResult.
+@dataclass
+class _Node:
+    """One node of a run: its label, package and executable (package None: a path), its
+    ROS arguments, and where it writes its report (None: it writes none)."""
 
-    ``controller``: None for swqa_controller/controller_node, else the path of another
-    controller executable (see resolve_executable). ``domain``: a ROS_DOMAIN_ID to use
-    (None: lease a free one). ``say``: where the start-up lines go. ``links``: LinkSpecs
-    (swqa_link.links.parse_links) of the relays to insert. ``node_process``: the class that
-    starts each node (NodeProcess; a test may run them in network namespaces).
-    """
-    result = RunResult(bag_dir)
+    label: str
+    package: str
+    exe: str
+    args: list
+    report: Path = None
+
+
+@dataclass
+class _Plan:
+    """What a run starts: the node specs, which of them go into the composed process,
+    and the topics the bag records."""
+
+    nodes: dict
+    composed: list
+    recorded: list
+    links: tuple
+    log_dir: Path
+
+    def waves(self, processes):
+        """The processes in stop order, along the data's way: a relay delivers what it
+        holds before its reader stops; the recorder last, once every writer has flushed
+        what it sent."""
+        def of(label):
+            return processes[label]
+        to_controller = [f"link_{s.link.name}" for s in self.links if s.link.reader == "controller"]
+        to_plant = [f"link_{s.link.name}" for s in self.links if s.link.reader == "plant"]
+        first = ["plant", *to_controller]
+        second = ["reference", "controller", *to_plant]
+        waves = [[of(n) for n in first], [of(n) for n in second], [of("recorder")]]
+        unique, seen = [], set()
+        for wave in waves:      # a composed process appears once, in its first wave
+            kept = [p for p in wave if id(p) not in seen]
+            seen.update(id(p) for p in kept)
+            if kept:
+                unique.append(kept)
+        return unique
+
+
+def _plan(scenario, result, log_dir, controller, links, realtime, composed):
+    """The run's node specs (phase 1: nothing started yet)."""
     log_dir = Path(log_dir or result.bag.parent / f".{result.bag.name}_logs")
     if log_dir.exists():
         shutil.rmtree(log_dir)
@@ -120,73 +148,158 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
     remaps = {"controller": [], "plant": []}
     for spec in links:
         remaps[spec.link.reader] += spec.remap()
-    controller = controller or executable("swqa_controller", "controller_node")
+
+    def report(label):
+        return log_dir / f"{label}.report.json"
+
+    nodes = {
+        "recorder": _Node("recorder", "swqa_bag", "recorder", [
+            "-p", f"bag:={result.bag}", "-p", f"topics:={json.dumps(recorded)}"],
+            report("recorder")),
+        "reference": _Node("reference", "swqa_reference", "reference_node", common),
+        "controller": (_Node("controller", "swqa_controller", "controller_node",
+                             common + remaps["controller"]) if ours else
+                       _Node("controller", None, str(controller), common + remaps["controller"])),
+        # The measured state's readers: the recorder and the controller, or the relay in
+        # its place (which subscribes once the controller reads the link's topic).
+        "plant": _Node("plant", "swqa_plant", "plant_node", common + remaps["plant"] + [
+            "-p", f"mode:={'realtime' if realtime else 'lock_step'}",
+            "-p", "expected_state_subscribers:=1", "-p", "expected_measured_subscribers:=2",
+            "-p", "wait_for_recorder:=true"], report("plant")),
+    }
+    for s in links:
+        label = f"link_{s.link.name}"
+        nodes[label] = _Node(label, "swqa_link", "link_relay", s.relay_args(), report(label))
+    for n in nodes.values():        # where each node that reports writes it
+        if n.report is not None:
+            n.args = n.args + ["-p", f"report:={n.report}"]
+    inside = []
+    if composed:
+        inside = ["reference", "plant"] + (["controller"] if ours else [])
+        if composed == "all":
+            inside.append("recorder")
+    return _Plan(nodes, inside, recorded, tuple(links), log_dir)
+
+
+def _launch(plan, env, node_process):
+    """Start every node (phase 2): {label: process}; the composed ones share one."""
+    from swqa_bringup.container import spec_text
+    processes = {}
+    if plan.composed:
+        entries = []
+        for label in plan.composed:
+            n = plan.nodes[label]
+            entries.append((f"{n.package}/{n.exe}", n.args))
+        spec = plan.log_dir / "composed.json"
+        spec.write_text(spec_text(entries))
+        container = node_process("composed", None, None, env=env, log_dir=plan.log_dir,
+                                 argv=[str(executable("swqa_bringup", "graph_container")),
+                                       str(spec)])
+        for label in plan.composed:
+            processes[label] = container
+    order = ["recorder", *(k for k in plan.nodes if k.startswith("link_")), "reference",
+             "controller", "plant"]
+    for label in order:
+        if label in processes:
+            continue
+        n = plan.nodes[label]
+        processes[label] = node_process(label, n.package, n.exe, n.args, env, plan.log_dir)
+    return processes
+
+
+def _reports(plan):
+    """{label: the node's report, or None}."""
+    return {label: read_report(n.report) for label, n in plan.nodes.items() if n.report}
+
+
+def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None,
+                 log_dir=None, stop_grace=10.0, controller=None, domain=None, say=print,
+                 links=(), node_process=NodeProcess, composed=None):
+    """Fly the resolved ``scenario`` through the graph into ``bag_dir``; a RunResult.
+
+    ``controller``: None for swqa_controller/controller_node, else the path of another
+    controller executable (see resolve_executable). ``domain``: a ROS_DOMAIN_ID to use
+    (None: lease a free one). ``say``: where the start-up lines go. ``links``: LinkSpecs
+    (swqa_link.links.parse_links) of the relays to insert. ``node_process``: the class that
+    starts each node (NodeProcess; a test may run them in network namespaces).
+    ``composed``: "nodes" runs the reference, our controller and the plant in one process
+    (graph_container), "all" the recorder too; None one process per node.
+
+    Phases: plan the nodes, lease a domain, launch, supervise the flight, stop the
+    processes in waves, collect their exit codes and reports, judge the bag.
+    """
+    result = RunResult(bag_dir)
+    plan = _plan(scenario, result, log_dir, controller, links, realtime, composed)
     with domain_lease(domain, report=say) as leased:
         result.domain = leased
         result.mark("lease")
         say(f"swqa-run: ROS_DOMAIN_ID={leased} (watch it live with this ROS_DOMAIN_ID and "
             f"ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST)")
-        env = ros_env(leased)
-        recorder = node_process("recorder", "swqa_bag", "recorder", [
-            "-p", f"bag:={result.bag}", "-p", f"topics:={json.dumps(recorded)}"], env, log_dir)
-        others = [
-            node_process("reference", "swqa_reference", "reference_node", common, env,
-                        log_dir),
-            node_process("controller", None, str(controller), common + remaps["controller"],
-                        env, log_dir),
-        ]
-        relays = {s.link.name: node_process(f"link_{s.link.name}", "swqa_link", "link_relay",
-                                           s.relay_args(), env, log_dir) for s in links}
-        # The measured state's readers: the recorder and the controller, or the relay in
-        # its place (which subscribes once the controller reads the link's topic).
-        plant = node_process("plant", "swqa_plant", "plant_node", common + remaps["plant"] + [
-            "-p", f"mode:={'realtime' if realtime else 'lock_step'}",
-            "-p", "expected_state_subscribers:=1", "-p", "expected_measured_subscribers:=2",
-            "-p", "wait_for_recorder:=true"], env, log_dir)
-        nodes = [recorder, *relays.values(), *others, plant]
+        processes = _launch(plan, ros_env(leased), node_process)
         result.mark("launch")
         _preload_judges()           # while the nodes start, not before
-        _supervise(result, nodes, plant, timeout, progress)
+        _supervise(result, plan, processes, timeout, progress)
         result.mark("flight")
-        killed = False
-        # Stopped in waves along the data's way: a relay delivers what it holds before its
-        # reader stops; the recorder last, once every writer has flushed what it sent.
-        to_controller = [relays[s.link.name] for s in links if s.link.reader == "controller"]
-        to_plant = [relays[s.link.name] for s in links if s.link.reader == "plant"]
-        # The plant ends by itself once it has flown (its summary line): it is given the
-        # time to flush and exit while the others stop, and signalled only if it hangs.
-        if plant.poll() is None and "SWQA_PLANT_SUMMARY" in plant.tail():
-            try:
-                plant.proc.wait(stop_grace)
-            except subprocess.TimeoutExpired:
-                pass
-        for wave in ([plant, *to_controller], [*others, *to_plant], [recorder]):
-            for node, code in zip(wave, stop_together(wave, stop_grace)):
-                killed |= code == -9
-                result.exit_codes.setdefault(node.label, code)
-        if killed:
-            clean_shared_memory()
+        _stop(result, plan, processes, stop_grace)
         result.mark("stop")
-    for node in nodes:
-        code = result.exit_codes[node.label]
-        if code != ExitCode.OK and not any(f.startswith(node.label) for f in result.failures):
-            result.failures.append(f"{node.label} exited with code {code}:\n"
-                                   + node.output()[-2000:])
+    _collect(result, plan, processes)
+    if result.recorder is not None:
+        _judge(result, plan, scenario)
+    result.mark("judge")
+    return result
+
+
+def _stop(result, plan, processes, stop_grace):
+    """Stop the processes in waves (phase 5); their exit codes in ``result``."""
+    plant = processes["plant"]
+    # The plant ends by itself once it has flown (its report): a plant alone in its
+    # process is given the time to flush and exit while the others stop, and signalled
+    # only if it hangs.
+    if plant is not processes["reference"] and plant.poll() is None and \
+            plan.nodes["plant"].report.exists():
+        try:
+            plant.proc.wait(stop_grace)
+        except subprocess.TimeoutExpired:
+            pass
+    killed = False
+    for wave in plan.waves(processes):
+        for process, code in zip(wave, stop_together(wave, stop_grace)):
+            killed |= code == -9
+            result.exit_codes.setdefault(process.label, code)
+    if killed:
+        clean_shared_memory()
+
+
+def _collect(result, plan, processes):
+    """Exit codes and reports into ``result`` (phase 6)."""
+    for process in {id(p): p for p in processes.values()}.values():
+        code = result.exit_codes[process.label]
+        if code != ExitCode.OK and not any(f.startswith(process.label) for f in result.failures):
+            result.failures.append(f"{process.label} exited with code {code}:\n"
+                                   + process.output()[-2000:])
+    reports = _reports(plan)
+    result.plant = reports["plant"]
+    result.recorder = reports["recorder"]
+    result.links = {s.link.name: reports[f"link_{s.link.name}"] for s in plan.links}
+    if result.recorder is None:
+        result.failures.append("the recorder gave no report (it did not end cleanly: see "
+                               f"{processes['recorder'].log_path})")
+    elif result.recorder.get("error"):
+        result.failures.append(f"the recorder failed: {result.recorder['error']}")
+
+
+def _judge(result, plan, scenario):
+    """Read the bag back and judge it (phase 7): nothing lost, the metrics."""
     from swqa_bag.bag_reader import read_bag
     from swqa_bringup.bag_flight import flight_record, stored_scenario_text
     from swqa_bringup.run_checks import plant_failures, recorder_failures, tick_topic_failures
     from swqa_core.analysis.metrics import scenario_metrics
-    result.plant = _last_line(plant.output(), "SWQA_PLANT_SUMMARY")
-    result.recorder = _last_line(recorder.output(), "SWQA_RECORDER_REPORT")
-    result.links = {name: _last_line(relay.output(), "SWQA_LINK_REPORT")
-                    for name, relay in relays.items()}
-    if result.recorder is None:
-        result.failures.append("the recorder gave no report")
-        return result
+    links = plan.links
     explained = explained_topics(links)         # gaps a lossy link was asked to make
-    plant_summary = result.plant and dict(result.plant, rejected=max(
-        0, result.plant["rejected"] - explained_rejections(links, result.links)))
-    result.failures += plant_failures(plant_summary)
+    plant_summary = result.plant and "periods" in result.plant and dict(
+        result.plant, rejected=max(0, result.plant["rejected"]
+                                   - explained_rejections(links, result.links)))
+    result.failures += plant_failures(plant_summary or None)
     contents = read_bag(result.bag)
     result.counts = {t: contents.count(t) for t in contents.messages}
     recorder_report = dict(result.recorder, lost={
@@ -197,17 +310,15 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
         result.failures += link_failures(spec, result.links[spec.link.name], result.counts)
     sim = scenario.simulation
     ticks = [t for t in (*names.TICK_TOPICS, *(s.link.output for s in links))
-             if t in recorded and t not in explained]
+             if t in plan.recorded and t not in explained]
     result.failures += tick_topic_failures(contents, ticks, sim.control_steps,
                                            sim.control_rate)
     try:
         record = flight_record(contents, scenario)
     except ValueError as exc:
         result.failures.append(str(exc))
-        return result
+        return
     result.metrics = scenario_metrics(record, scenario)
-    result.mark("judge")
-    return result
 
 
 _JUDGES = ("swqa_bag.bag_reader", "swqa_bringup.bag_flight", "swqa_bringup.run_checks",
@@ -222,26 +333,30 @@ def _preload_judges():
         importlib.import_module(module)
 
 
-def _supervise(result, nodes, plant, timeout, progress):
-    """Wait for the plant to finish (its summary line, or its exit); stop early when
-    another node dies or on timeout."""
+def _supervise(result, plan, processes, timeout, progress):
+    """Wait for the plant to finish (phase 4: its report, or its process's exit); stop
+    early when another process dies or on timeout."""
+    plant = processes["plant"]
+    report = plan.nodes["plant"].report
+    others = [p for p in {id(p): p for p in processes.values()}.values() if p is not plant]
     started = time.monotonic()
     shown = -1.0
-    while plant.poll() is None and "SWQA_PLANT_SUMMARY" not in plant.tail():
+    while plant.poll() is None and not report.exists():
         if time.monotonic() - started > timeout:
             result.failures.append(f"timeout: the plant did not finish in {timeout:g} s")
             return
-        for node in nodes[:-1]:
-            if node.poll() is not None and node.label not in result.exit_codes:
-                result.exit_codes[node.label] = node.poll()
-                result.failures.append(f"{node.label} exited early with code "
-                                       f"{node.poll()}:\n{node.output()[-2000:]}")
+        for process in others:
+            if process.poll() is not None and process.label not in result.exit_codes:
+                result.exit_codes[process.label] = process.poll()
+                result.failures.append(f"{process.label} exited early with code "
+                                       f"{process.poll()}:\n{process.output()[-2000:]}")
         if result.failures:
             return
-        match = re.findall(r"SWQA_PROGRESS ([0-9.]+) ([0-9.]+)", plant.tail(400))
-        if match and progress is not None and float(match[-1][0]) != shown:
-            shown = float(match[-1][0])
-            progress(shown, float(match[-1][1]))
+        lines = [parse_progress(line) for line in plant.tail(400).splitlines()]
+        lines = [p for p in lines if p is not None]
+        if lines and progress is not None and lines[-1][0] != shown:
+            shown = lines[-1][0]
+            progress(*lines[-1])
         time.sleep(_POLL)
 
 
@@ -289,6 +404,10 @@ def main(argv=None):
     parser.add_argument("--json", help="also write the summary as JSON to this path")
     parser.add_argument("--controller", metavar="PACKAGE:EXECUTABLE|PATH",
                         help="fly this controller instead of swqa_controller:controller_node")
+    parser.add_argument("--composed", nargs="?", const="nodes", default=None,
+                        choices=("nodes", "all"),
+                        help="run the reference, the controller and the plant in one process "
+                        "(graph_container); 'all': the recorder too")
     parser.add_argument("--link", action="append", default=[], metavar="NAME:KEY=VALUE,...",
                         help="relay the measured state or the command through a link "
                         "(repeatable): measured:delay_ticks=2 in lock-step, "
@@ -339,7 +458,8 @@ def main(argv=None):
     try:
         result = run_scenario(scenario, bag_dir, args.realtime, args.timeout, progress,
                               controller=controller, domain=domain,
-                              say=lambda text: print(text, flush=True), links=links)
+                              say=lambda text: print(text, flush=True), links=links,
+                              composed=args.composed)
     except DomainBusy as exc:
         print(f"swqa-run: {exc}", file=sys.stderr)
         return ExitCode.BAD_INPUT
@@ -358,7 +478,7 @@ def main(argv=None):
 def _exit_status(result):
     """The run's exit status (module docstring), with its last line."""
     from swqa_core.analysis.outcome import OUTCOME_EXIT_CODES
-    if result.exit_codes.get("plant") == ExitCode.DIVERGED:
+    if result.plant and "diverged_at" in result.plant:
         print("outcome: lost_control (diverged: the plant's state became non-finite)")
         return OUTCOME_EXIT_CODES["lost_control"]
     if result.failures:

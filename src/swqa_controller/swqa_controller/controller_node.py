@@ -11,13 +11,14 @@ ReferenceState of tick n, and publishes the ControlCommand answering that state 
 and named parts) and a ControllerStatus (law, phase, compute time; the LQ law's or the
 baselines' diagnostics). The tick spacing is the scenario's control rate: a state off
 that grid, or non-finite, is rejected (counted, logged, not answered). It keeps no ROS
-time: every time it uses comes in the messages.
+time: every time it uses comes in the messages. It reads both topics through RawReaders
+and is a loop node (swqa_graph.container): alone, or composed with the plant in one
+process.
 """
 
 import math
 import time
 
-from rclpy.node import Node
 from swqa_msgs.msg import ControlCommand, ControllerStatus, MeasuredState, ReferenceState
 
 from swqa_core.control.factory import make_controller
@@ -25,18 +26,20 @@ from swqa_graph import topics
 from swqa_graph.conversions import (command_cdr, decode_measured_state, decode_or_reject,
                                     decode_reference, msg_to_reference, msg_to_state,
                                     status_cdr)
-from swqa_graph.parameters import declare, declare_scenario, reject_undeclared
+from swqa_controller.settings import ControllerSettings
+from swqa_graph.container import LoopNode
+from swqa_graph.parameters import SwqaNode, declare_node_parameters
+from swqa_graph.rcl_reader import RawReader
 from swqa_graph.scenario_topic import announce_scenario
-from swqa_graph.spin import main_wrapper
+from swqa_graph.spin import loop_main
 
 
-class ControllerNode(Node):
-    def __init__(self):
-        super().__init__("swqa_controller")
-        self.scenario = sc = declare_scenario(self)
-        enforce = declare(self, "enforce_stability", True,
-                          "lq: refuse to start when the stability condition (IV.4) fails")
-        reject_undeclared(self)
+class ControllerNode(SwqaNode, LoopNode):
+    def __init__(self, wakeup=None, **node_options):
+        super().__init__("swqa_controller", **node_options)
+        given = declare_node_parameters(self, ControllerSettings)
+        self.scenario = sc = given.scenario
+        enforce = given.settings.enforce_stability
         self.sim = sc.simulation
         self.law_name = sc.controller.law
         self.design = (sc.controller_design(enforce=enforce) if self.law_name == "lq"
@@ -49,11 +52,13 @@ class ControllerNode(Node):
         qos = topics.tick_qos(self.sim.control_steps + 1)    # never full during the flight
         self.command_pub = self.create_publisher(ControlCommand, topics.COMMAND, qos)
         self.status_pub = self.create_publisher(ControllerStatus, topics.STATUS, qos)
-        # Raw subscriptions: the messages are decoded by swqa_graph.cdr (see conversions).
-        self.create_subscription(MeasuredState, topics.MEASURED_STATE, self.on_state,
-                                 topics.DATA_QOS, raw=True)
-        self.create_subscription(ReferenceState, topics.REFERENCE, self.on_reference,
-                                 topics.flight_qos(self.sim.control_steps + 1), raw=True)
+        # Raw readers: the messages are decoded by swqa_graph.cdr (see conversions). The
+        # references first: a state is answered once its tick's reference is in.
+        self.readers = (
+            (RawReader(self, ReferenceState, topics.REFERENCE,
+                       topics.flight_qos(self.sim.control_steps + 1), wakeup), self.on_reference),
+            (RawReader(self, MeasuredState, topics.MEASURED_STATE, topics.DATA_QOS, wakeup),
+             self.on_state))
         announce_scenario(self, sc)
         if self.design is not None:
             m = self.design.margins
@@ -66,6 +71,19 @@ class ControllerNode(Node):
                                f"QoS of the measured state {topics.describe_qos(topics.DATA_QOS)}"
                                f", of its command and status "
                                f"{topics.describe_qos(self.command_pub.qos_profile)}")
+
+    def take(self):
+        """Handle every reference and state waiting (swqa_graph.container)."""
+        took = 0
+        for reader, handle in self.readers:
+            while (item := reader.take()) is not None:
+                handle(item[0])
+                took += 1
+        return took
+
+    def close(self):
+        for reader, _ in self.readers:
+            reader.close()
 
     def _reject(self, reason):
         self.rejected += 1
@@ -126,7 +144,7 @@ class ControllerNode(Node):
 
 
 def main(args=None):
-    main_wrapper(ControllerNode, "controller_node", args=args)
+    loop_main(ControllerNode, "controller_node", args=args)
 
 
 if __name__ == "__main__":

@@ -5,8 +5,9 @@
         t_N: float = param(5.0, "s", "transition time of the path (V.1)", gt=0.0)
 
 ``param`` attaches the unit, the allowed range or values and a one-line description to a
-field; its annotation gives the type (``float``, ``int``, ``bool``, ``str``, or
-``tuple`` for a fixed-length vector of floats). A field whose type is itself a section
+field; its annotation gives the type (``float``, ``int``, ``bool``, ``str``, ``tuple``
+for a fixed-length vector of floats, or ``list`` for a list of strings, which node
+settings take: topic names). A field whose type is itself a section
 dataclass (declared with ``section``) is a nested section; with ``follows`` a nested
 section takes, key by key, the resolved value of another section as its default (the
 design model of the controller follows the real aircraft unless told otherwise).
@@ -31,9 +32,10 @@ from dataclasses import dataclass, field
 from .errors import ParameterError
 
 __all__ = ["Key", "ConstraintError", "param", "section", "keys", "key_map", "coerce",
-           "build", "flatten", "suggest", "describe"]
+           "build", "flatten", "suggest", "unknown_value", "describe"]
 
-_KINDS = {float: "float", int: "int", bool: "bool", str: "str", tuple: "vector"}
+_KINDS = {float: "float", int: "int", bool: "bool", str: "str", tuple: "vector",
+          list: "strings"}
 
 
 class ConstraintError(ParameterError):
@@ -49,7 +51,7 @@ class Key:
     """One scenario key: flat dotted name, type, unit, default, description and limits."""
 
     name: str
-    kind: str                 # float | int | bool | str | vector
+    kind: str                 # float | int | bool | str | vector | strings
     default: object
     unit: str
     doc: str
@@ -128,6 +130,11 @@ def suggest(name, known):
     return f" (did you mean {', '.join(close)}?)" if close else ""
 
 
+def unknown_value(where, valid):
+    """The one message for a value outside its choices: '<where>: unknown; valid: a, b'."""
+    return f"{where}: unknown; valid: {', '.join(valid)}"
+
+
 def _number(key, value, source):
     where = f"{key.name} = {value!r} ({source})"
     if isinstance(value, str) and key.kind == "float" and "/" in value:
@@ -168,8 +175,12 @@ def coerce(key, value, source="default"):
         if not isinstance(value, str):
             raise ParameterError(f"{where}: must be a string")
         if key.choices and value not in key.choices:
-            raise ParameterError(f"{where}: unknown; valid: {', '.join(key.choices)}")
+            raise ParameterError(unknown_value(where, key.choices))
         return value
+    if key.kind == "strings":
+        if not isinstance(value, (list, tuple)) or not all(isinstance(v, str) for v in value):
+            raise ParameterError(f"{where}: must be a list of strings")
+        return tuple(value)
     if not isinstance(value, (list, tuple)):
         raise ParameterError(f"{where}: must be a list of {key.length} numbers")
     if key.length is not None and len(value) != key.length:

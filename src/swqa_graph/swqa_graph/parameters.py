@@ -1,16 +1,23 @@
-"""Scenario keys as declared ROS parameters, from the schema in one loop.
+"""A node's parameters from the schema: the scenario keys and the node's own settings,
+declared by one loop, checked by one function, resolved once.
 
-Each node declares ``scenario`` (a name under config/scenarios/ or a YAML path; the empty
-string for none) and then every key of the schema (``swqa-scenario keys``) as a typed,
-read-only parameter named ``<section>.<key>``, with the scenario file's value as default,
-a ``FloatingPointRange``/``IntegerRange`` where the key has a range, and the unit and
-description in the descriptor. Values given with ``-p`` or ``--params-file`` override the
-file's; the scenario is then resolved by swqa_core, whose ParameterError names the key.
-``swqa-run`` hands every node one params file holding the whole resolved scenario
-(``swqa-scenario params``), so every node flies the same numbers.
+Every node is a ``SwqaNode``: rclpy then declares each value given with ``-p`` or
+``--params-file`` as a parameter of its own (``automatically_declare_parameters_from_
+overrides``), which is how the node learns, through rclpy's public API, what it was
+given. ``declare_node_parameters(node, settings_cls, scenario=True)`` then
 
-A parameter the node did not declare (a misspelt key, a key of another node) stops it
-with a message naming it (``reject_undeclared``): rclpy alone would ignore it silently.
+1. sorts what was given: ``scenario`` (a name under config/scenarios/ or a YAML path; ''
+   for none), scenario keys (``<section>.<key>``, ``swqa-scenario keys``), the node's
+   own settings (the fields of ``settings_cls``, a schema section: swqa_plant.settings,
+   swqa_bag.settings, ...), and anything else, which stops the node naming it;
+2. checks each value against its key's declaration (schema.coerce: type, range,
+   choices), so an error names the key, its value and that it is a ROS parameter;
+3. resolves the scenario once: ``load_scenario(scenario, overrides=given)``;
+4. declares every key again, read-only, with its resolved value and a descriptor (type,
+   unit and description, range or choices): ``ros2 param describe`` shows them.
+
+``swqa-run`` hands every node one params file with the whole resolved scenario
+(swqa_graph.params_file), so every node flies the same numbers.
 """
 
 import math
@@ -19,15 +26,43 @@ from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescr
                                 ParameterType)
 from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterValueException,
                               ParameterException)
+from rclpy.node import Node
 
 from swqa_core.errors import ParameterError
-from swqa_core.schema import describe, suggest
+from swqa_core.schema import build, coerce, describe, keys, suggest
 
-__all__ = ["declare", "declare_scenario", "reject_undeclared"]
+__all__ = ["SwqaNode", "declare_node_parameters", "NodeParameters", "ORIGIN"]
 
+ORIGIN = "ROS parameter"
+# Parameters rclpy declares on every node itself.
+_RCLPY_OWN = frozenset({"use_sim_time", "start_type_description_service"})
 _TYPES = {"float": ParameterType.PARAMETER_DOUBLE, "int": ParameterType.PARAMETER_INTEGER,
           "bool": ParameterType.PARAMETER_BOOL, "str": ParameterType.PARAMETER_STRING,
-          "vector": ParameterType.PARAMETER_DOUBLE_ARRAY}
+          "vector": ParameterType.PARAMETER_DOUBLE_ARRAY,
+          "strings": ParameterType.PARAMETER_STRING_ARRAY}
+
+
+class SwqaNode(Node):
+    """A Node that holds what it was given as parameters (see the module docstring).
+
+    A value rclpy cannot type (``-p topics:=[]``: an empty list) stops the node with a
+    ParameterError instead of rclpy's ValueError."""
+
+    def __init__(self, node_name, **options):
+        try:
+            super().__init__(node_name, automatically_declare_parameters_from_overrides=True,
+                             **options)
+        except ValueError as exc:
+            raise ParameterError(f"{node_name}: a parameter has no type ({exc}); give an "
+                                 f"empty list as [''] or leave the parameter out") from None
+
+
+class NodeParameters:
+    """What ``declare_node_parameters`` returns: the resolved ``scenario`` (or None) and the
+    node's ``settings`` object (or None)."""
+
+    def __init__(self, scenario, settings):
+        self.scenario, self.settings = scenario, settings
 
 
 def _descriptor(key):
@@ -47,56 +82,60 @@ def _descriptor(key):
     return d
 
 
-def _declare(node, name, default, descriptor):
-    try:
-        node.declare_parameter(name, default, descriptor)
-    except (InvalidParameterTypeException, InvalidParameterValueException,
-            ParameterException) as exc:
-        raise ParameterError(f"parameter {name}: {exc}") from None
-    return node.get_parameter(name).value
+def _ros_value(value):
+    return list(value) if isinstance(value, tuple) else value
 
 
-def declare(node, name, default, description, **descriptor):
-    """Declare one read-only node parameter with its type from ``default``; its value."""
-    return _declare(node, name, default,
-                    ParameterDescriptor(description=description, read_only=True, **descriptor))
-
-
-def declare_scenario(node):
-    """Declare ``scenario`` and every scenario key; return the resolved Scenario."""
-    # Imported here: the recorder and the player, which declare no scenario, skip it.
+def declare_node_parameters(node, settings_cls=None, scenario=True):
+    """Sort, check, resolve and declare the node's parameters (module docstring); a
+    NodeParameters. ParameterError naming the parameter for anything it was not given
+    right."""
     from swqa_core.scenario import load_scenario, scenario_keys
-    name = declare(node, "scenario", "S2", "scenario name under config/scenarios/ or a YAML "
-                   "path whose values are the defaults; '' for none (the schema defaults)")
-    try:
-        base = load_scenario(name if name else {})
-    except FileNotFoundError as exc:
-        raise ParameterError(f"parameter scenario: {exc}") from None
-    defaults = base.flat()
-    keys = scenario_keys()
-    entries = [(name, list(v) if isinstance(v, tuple) else v, _descriptor(keys[name]))
-               for name, v in defaults.items()]
-    try:        # one call: one parameter event for all of them, not one per key
-        node.declare_parameters("", entries)
-    except (InvalidParameterTypeException, InvalidParameterValueException,
-            ParameterException) as exc:
-        text, _, name = str(exc).rpartition(": ")   # rclpy ends its messages with the name
-        raise ParameterError(f"parameter {name}: {text}" if text else f"parameter {exc}") \
-            from None
-    given = {name: node.get_parameter(name).value for name in defaults
-             if name in node._parameter_overrides}   # rclpy keeps the -p / params-file values
-    if not given:
-        return base
-    return load_scenario(name if name else {}, overrides=given, override_source="ROS parameter")
-
-
-def reject_undeclared(node):
-    """Stop (ParameterError) on a parameter given to the node that it never declared.
-
-    Call at the end of the node's __init__, once everything is declared."""
-    declared = set(node._parameters)
-    unknown = sorted(set(node._parameter_overrides) - declared)
+    origin = f"{ORIGIN} of {node.get_name()}"
+    given = {name: p.value for name, p in node.get_parameters_by_prefix("").items()
+             if name not in _RCLPY_OWN}
+    own = {k.name: k for k in keys(settings_cls)} if settings_cls is not None else {}
+    known = dict(own)
+    if scenario:
+        known.update(scenario_keys())
+        known["scenario"] = None
+    unknown = sorted(set(given) - set(known))
     if unknown:
         raise ParameterError(
-            "; ".join(f"unknown parameter {name}{suggest(name, declared)}" for name in unknown)
-            + f" (node {node.get_name()} does not take it)")
+            "; ".join(f"unknown parameter {name}{suggest(name, known)}" for name in unknown)
+            + f" ({node.get_name()} does not take it)")
+    values = {}
+    for name, key in own.items():
+        values[name] = coerce(key, given[name], origin) if name in given else key.default
+    settings = build(settings_cls, values, {n: origin for n in given}) if own else None
+    resolved = None
+    if scenario:
+        spec = given.get("scenario", "S2")
+        if not isinstance(spec, str):
+            raise ParameterError(f"scenario = {spec!r} ({origin}): must be a scenario name "
+                                 f"or a YAML path")
+        overrides = {n: v for n, v in given.items() if n in known and n not in own
+                     and n != "scenario"}
+        try:
+            resolved = load_scenario(spec if spec else {}, overrides=overrides,
+                                     override_source=origin)
+        except FileNotFoundError as exc:
+            raise ParameterError(f"scenario = {spec!r} ({origin}): {exc}") from None
+    entries = [(name, _ros_value(value), _descriptor(own[name]))
+               for name, value in values.items()]
+    if resolved is not None:
+        scenario_keys_ = scenario_keys()
+        entries.append(("scenario", spec, ParameterDescriptor(
+            description="scenario name under config/scenarios/ or a YAML path whose values "
+                        "are the defaults; '' for none (the schema defaults)", read_only=True,
+            type=ParameterType.PARAMETER_STRING)))
+        entries += [(name, _ros_value(value), _descriptor(scenario_keys_[name]))
+                    for name, value in resolved.flat().items()]
+    for name in given:
+        node.undeclare_parameter(name)
+    try:        # one call: one parameter event for all of them, not one per key
+        node.declare_parameters("", entries, ignore_override=True)
+    except (InvalidParameterTypeException, InvalidParameterValueException,
+            ParameterException) as exc:
+        raise ParameterError(f"{node.get_name()}: {exc}") from None
+    return NodeParameters(resolved, settings)

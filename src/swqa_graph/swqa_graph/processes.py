@@ -12,9 +12,15 @@ import time
 from pathlib import Path
 
 from swqa_graph.domains import domain_lease  # noqa: F401  (re-exported for the tools)
+from swqa_graph.reports import read_report
 
 __all__ = ["domain_lease", "ros_env", "executable", "resolve_executable", "NodeProcess",
-           "stop_together", "clean_shared_memory", "proc_stat", "process_age"]
+           "stop_together", "clean_shared_memory", "proc_stat", "process_age", "REPORTING"]
+
+# The executables that take a ``report`` parameter (swqa_graph.reports): a NodeProcess of
+# one of them is given a report file in its log folder.
+REPORTING = frozenset({("swqa_plant", "plant_node"), ("swqa_bag", "recorder"),
+                       ("swqa_bag", "player"), ("swqa_link", "link_relay")})
 
 
 def ros_env(domain, base=None):
@@ -78,17 +84,24 @@ def resolve_executable(spec):
 class NodeProcess:
     """One node process with its output captured in ``log_dir/<label>.log``; ``package``
     None runs ``name`` as a path. ``argv`` instead runs that command line as it is (a
-    script of a test, say)."""
+    script of a test, say). A node of REPORTING writes its report to
+    ``log_dir/<label>.report.json`` (``report()`` reads it)."""
 
     def __init__(self, label, package, name, ros_args=(), env=None, log_dir=None, argv=None):
         self.label = label
+        log_dir = Path(log_dir or ".")
+        log_dir.mkdir(parents=True, exist_ok=True)
         if argv is not None:
             self.cmd = [str(a) for a in argv]
         else:
             program = executable(package, name) if package is not None else Path(name)
+            ros_args = list(ros_args)
+            if (package, name) in REPORTING and _report_arg(ros_args) is None:
+                ros_args += ["-p", f"report:={log_dir / f'{label}.report.json'}"]
             self.cmd = [str(program), "--ros-args", *ros_args]
-        log_dir = Path(log_dir or ".")
-        log_dir.mkdir(parents=True, exist_ok=True)
+        self.report_path = _report_arg(self.cmd)
+        if self.report_path is not None:
+            self.report_path.unlink(missing_ok=True)
         self.log_path = log_dir / f"{label}.log"
         self._log = open(self.log_path, "w")
         self.proc = subprocess.Popen(self.cmd, env=env, stdout=self._log,
@@ -113,12 +126,25 @@ class NodeProcess:
             self._log.flush()
         return self.log_path.read_text(errors="replace")
 
+    def report(self):
+        """The report the node wrote when it ended (a dict), or None (none yet, or a node
+        that writes none)."""
+        return read_report(self.report_path) if self.report_path is not None else None
+
     def tail(self, size=4096):
         """The last ``size`` bytes of the output (cheap to poll)."""
         with open(self.log_path, "rb") as log:
             log.seek(0, os.SEEK_END)
             log.seek(max(log.tell() - size, 0))
             return log.read().decode(errors="replace")
+
+
+def _report_arg(args):
+    """The path of a ``report:=PATH`` parameter among ``args``, or None."""
+    for arg in args:
+        if str(arg).startswith("report:="):
+            return Path(str(arg)[len("report:="):])
+    return None
 
 
 def stop_together(nodes, timeout=10.0):

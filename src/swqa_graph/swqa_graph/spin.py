@@ -20,8 +20,8 @@ from swqa_core.errors import SwqaError
 from swqa_graph.exit_codes import ExitCode
 from swqa_graph.processes import project_dds_profile
 
-__all__ = ["run_node", "spin_until_finished", "stop_requested", "main_wrapper", "exit_now",
-           "use_project_dds_profile"]
+__all__ = ["run_node", "run_loop_nodes", "spin_until_finished", "stop_requested",
+           "main_wrapper", "loop_main", "exit_now", "use_project_dds_profile"]
 
 FLUSH_TIMEOUT = 2.0   # [s] longest wait for the readers' acknowledgements at the end
 
@@ -91,6 +91,55 @@ def run_node(factory, args=None, name="node", body=spin_until_finished,
             node.destroy_node()
         rclpy.try_shutdown()
     return int(code)
+
+
+def run_loop_nodes(factories, args=None, name="node"):
+    """Build loop nodes (swqa_graph.container) with ``factory(wakeup=..., **options)`` on one
+    Wakeup and run them in one NodeLoop; the exit code (the first non-zero of the nodes').
+
+    One factory is a node run alone (``ros2 run``); several are nodes composed in one
+    process. Errors and signals as ``run_node``: a SwqaError while building a node gives
+    one line naming it and exit 2; SIGINT and SIGTERM end the loop, then every node stops
+    (in order), every publisher waits for its readers' acknowledgements, every node's
+    ``close()`` runs, and the nodes are destroyed.
+    """
+    from swqa_graph.container import NodeLoop
+    from swqa_graph.rcl_reader import Wakeup
+    use_project_dds_profile()
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    signal.signal(signal.SIGINT, _on_signal)
+    signal.signal(signal.SIGTERM, _on_signal)
+    nodes = []
+    wakeup = Wakeup()
+    code = 0
+    try:
+        for factory in factories:
+            nodes.append(factory(wakeup=wakeup))
+        executor = EventsExecutor()
+        for node in nodes:
+            executor.add_node(node)
+        code = NodeLoop(nodes, executor, wakeup, stop_requested).run()
+    except SwqaError as exc:
+        print(f"[{name}] error: {exc}", file=sys.stderr, flush=True)
+        code = ExitCode.BAD_INPUT
+    except (KeyboardInterrupt, ExternalShutdownException):
+        code = 0
+    finally:
+        for node in nodes:
+            _flush_publishers(node)
+        for node in nodes:
+            close = getattr(node, "close", None)
+            if close is not None:
+                close()
+            node.destroy_node()
+        rclpy.try_shutdown()
+        wakeup.close()
+    return int(code)
+
+
+def loop_main(factory, name, args=None):
+    """Entry point of a loop node run alone: ``run_loop_nodes``, then ``exit_now``."""
+    exit_now(run_loop_nodes([factory], args=args, name=name))
 
 
 def _flush_publishers(node, timeout=FLUSH_TIMEOUT):

@@ -23,6 +23,7 @@ are reported, not failures.
 
 from dataclasses import dataclass
 
+from swqa_core.schema import unknown_value
 from swqa_graph import names
 
 __all__ = ["LINKS", "Link", "LinkSpec", "parse_links", "explained_topics",
@@ -112,8 +113,8 @@ def parse_links(texts, realtime):
     for text in texts:
         name, _, body = text.partition(":")
         if name not in LINKS:
-            raise ValueError(f"--link {text}: unknown link {name!r}; valid: "
-                             f"{', '.join(LINKS)} (NAME:KEY=VALUE,...)")
+            raise ValueError(unknown_value(f"--link {text}: link {name!r}", LINKS)
+                             + " (NAME:KEY=VALUE,...)")
         if name in specs:
             raise ValueError(f"--link {text}: link {name} given twice")
         params = {}
@@ -122,9 +123,9 @@ def parse_links(texts, realtime):
             if not sep:
                 raise ValueError(f"--link {text}: {item!r}: expected KEY=VALUE")
             if key not in _KEYS[mode]:
-                hint = _OTHER_MODE[mode] if any(key in keys for keys in _KEYS.values()) else (
-                    f"valid: {', '.join(_KEYS[mode])}")
-                raise ValueError(f"--link {text}: {key}: {hint}")
+                if any(key in keys for keys in _KEYS.values()):
+                    raise ValueError(f"--link {text}: {key}: {_OTHER_MODE[mode]}")
+                raise ValueError(unknown_value(f"--link {text}: {key}", _KEYS[mode]))
             try:
                 params[key] = _value(_KEYS[mode][key], value)
             except ValueError as exc:

@@ -30,40 +30,34 @@ and a lost command never arrives, so the plant's watchdog steps with the failsaf
 command over the period and counts it late.
 
 Stop (SIGINT, SIGTERM): it stops reading, delivers what is still in flight at its time,
-and prints ``SWQA_LINK_REPORT {json}``: the parameters; received, delivered, dropped,
+and reports: the parameters; received, delivered, dropped,
 reordered, pending (held at the end), malformed; in real time the achieved delay from
 receipt to publication at the relay (p50, p99, max) and how late the relay published
-against the drawn time (p99, max).
+against the drawn time (p99, max). The report goes to the file its ``report`` parameter
+names (JSON), and to the log.
 """
 
 import importlib
 import json
-import math
 import time
 
 import numpy as np
 import rclpy
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange
-from rclpy.node import Node
 
 from swqa_core.errors import ParameterError
 from swqa_graph import topics
 from swqa_graph.cdr import CdrCodec, MalformedMessage
 from swqa_graph.exit_codes import ExitCode
-from swqa_graph.parameters import declare, reject_undeclared
+from swqa_graph.parameters import SwqaNode, declare_node_parameters
+from swqa_graph.reports import write_report
 from swqa_graph.spin import main_wrapper, stop_requested
 from swqa_link.link import LinkCounts, LockStepLink, RealtimeLink
+from swqa_link.settings import RelaySettings
 
 __all__ = ["LinkRelay", "main"]
-
-MODES = ("lock_step", "realtime")
 _TICK_FIELDS = ("sequence", "t", "header_stamp_sec", "header_stamp_nanosec")
 _IDLE = 0.05          # [s] longest wait between looks at the stop flag
 _GATE_POLL = 0.01     # [s] how often the relay looks for its endpoints at the start
-
-
-def _range(low, high):
-    return {"floating_point_range": [FloatingPointRange(from_value=low, to_value=high, step=0.0)]}
 
 
 def message_class(type_name):
@@ -74,7 +68,7 @@ def message_class(type_name):
             raise ImportError("expected package/msg/Name")
         return getattr(importlib.import_module(f"{package}.msg"), name)
     except (ImportError, AttributeError) as exc:
-        raise ParameterError(f"parameter type: no message type {type_name!r} ({exc})") from None
+        raise ParameterError(f"type = {type_name!r}: no message type ({exc})") from None
 
 
 def retagger(msg_class):
@@ -91,80 +85,32 @@ def retagger(msg_class):
     return retag, codec
 
 
-class LinkRelay(Node):
+class LinkRelay(SwqaNode):
     """The relay: parameters at construction, the link once both ends are there."""
 
-    def __init__(self):
-        super().__init__("swqa_link")
-        self._declare_parameters()
-        reject_undeclared(self)
-        self._check_parameters()
+    def __init__(self, **node_options):
+        super().__init__("swqa_link", **node_options)
+        self.settings = st = declare_node_parameters(self, RelaySettings,
+                                                     scenario=False).settings
+        self.type_name, self.mode = st.type, st.mode
+        self.delay_ticks, self.delay, self.jitter = st.delay_ticks, st.delay, st.jitter
+        self.loss, self.reorder, self.seed = st.loss, st.reorder, st.seed
+        self.start_timeout = st.start_timeout
+        for name in ("input", "output"):        # what the schema cannot say: names
+            value = getattr(st, name)
+            try:
+                setattr(self, name, self.resolve_topic_name(value))
+            except Exception as exc:   # noqa: BLE001  rclpy raises its own for a bad name
+                raise ParameterError(f"{name} = {value!r}: no valid topic name "
+                                     f"({exc})") from None
+        if self.input == self.output:
+            raise ParameterError(f"input and output are the same topic {self.input}")
+        self.msg_class = message_class(self.type_name) if self.type_name else None
         self.link = None            # LockStepLink or RealtimeLink, once connected
         self.codec = None           # lock-step, a type with ticks: its CdrCodec
         self.malformed = 0
         self.pub = None
         self.sub = None
-
-    def _declare_parameters(self):
-        """Every parameter, typed by its default, read-only, with its unit and range."""
-        self.input = declare(self, "input", "", "topic to read (absolute or relative name)")
-        self.output = declare(self, "output", "", "topic to publish the link's deliveries on")
-        self.type_name = declare(self, "type", "", "message type, package/msg/Name; '' for "
-                                 "the type of the input's publishers")
-        self.mode = declare(self, "mode", "lock_step", "lock_step: delay in ticks, no clock; "
-                            "realtime: delay in wall seconds",
-                            additional_constraints="one of: " + ", ".join(MODES))
-        self.delay_ticks = declare(
-            self, "delay_ticks", 0, "[ticks] lock_step: the payload of tick n - k goes out "
-            "under tick n (types without ticks: k messages)",
-            integer_range=[IntegerRange(from_value=0, to_value=2 ** 31 - 1, step=1)])
-        self.delay = declare(self, "delay", 0.0, "[s] realtime: mean one-way delay",
-                             **_range(0.0, math.inf))
-        self.jitter = declare(self, "jitter", 0.0, "[s] realtime: the delay is uniform in "
-                              "delay +- jitter (jitter <= delay)", **_range(0.0, math.inf))
-        self.loss = declare(self, "loss", 0.0, "[-] probability that a message is lost",
-                            **_range(0.0, 1.0))
-        self.reorder = declare(self, "reorder", False, "realtime: a message may overtake the "
-                               "ones received before it (else the link is FIFO)")
-        self.seed = declare(self, "seed", 0, "seed of the loss and jitter draws",
-                            integer_range=[IntegerRange(from_value=0, to_value=2 ** 63 - 1,
-                                                        step=1)])
-        self.start_timeout = declare(self, "start_timeout", 30.0, "[s] longest wait for a "
-                                     "publisher of input and a subscriber of output",
-                                     **_range(0.0, math.inf))
-
-    def _check_parameters(self):
-        """What a descriptor cannot say: names, and which parameters go with which mode."""
-        for name in ("input", "output"):
-            value = getattr(self, name)
-            if not value:
-                raise ParameterError(f"parameter {name} is required (a topic name)")
-            try:
-                setattr(self, name, self.resolve_topic_name(value))
-            except Exception as exc:   # noqa: BLE001  rclpy raises its own for a bad name
-                raise ParameterError(f"parameter {name}: {value!r} is no valid topic name "
-                                     f"({exc})") from None
-        if self.input == self.output:
-            raise ParameterError(f"parameters input and output are the same topic {self.input}")
-        if self.mode not in MODES:
-            raise ParameterError(f"parameter mode must be one of {', '.join(MODES)}, "
-                                 f"got {self.mode!r}")
-        if self.mode == "lock_step":
-            for name, value in (("delay", self.delay), ("jitter", self.jitter)):
-                if value:
-                    raise ParameterError(f"parameter {name} is a realtime parameter [s]; in "
-                                         f"lock_step the delay is delay_ticks")
-            if self.reorder:
-                raise ParameterError("parameter reorder needs mode realtime (lock-step "
-                                     "delivers each message at once: nothing can overtake)")
-        else:
-            if self.delay_ticks:
-                raise ParameterError("parameter delay_ticks is a lock_step parameter; in "
-                                     "realtime the delay is delay [s]")
-            if self.jitter > self.delay:
-                raise ParameterError(f"parameter jitter ({self.jitter:g} s) must not exceed "
-                                     f"delay ({self.delay:g} s): a delay is never negative")
-        self.msg_class = message_class(self.type_name) if self.type_name else None
 
     # -- start ------------------------------------------------------------------------
     def connect(self, executor):
@@ -188,12 +134,12 @@ class LinkRelay(Node):
         offered = sorted({p.topic_type for p in publishers})
         if not self.type_name:
             if len(offered) > 1:
-                raise ParameterError(f"parameter type: the publishers of {self.input} offer "
+                raise ParameterError(f"type: the publishers of {self.input} offer "
                                      f"{', '.join(offered)}; say which")
             self.type_name = offered[0]
             self.msg_class = message_class(self.type_name)
         elif self.type_name not in offered:
-            raise ParameterError(f"parameter type {self.type_name} differs from what the "
+            raise ParameterError(f"type = {self.type_name!r} differs from what the "
                                  f"publishers of {self.input} offer ({', '.join(offered)})")
         if self.mode == "lock_step":
             retag, self.codec = retagger(self.msg_class)
@@ -242,7 +188,7 @@ class LinkRelay(Node):
         """The body: connect, relay until a stop signal, deliver what is in flight,
         report; the exit code."""
         if not self.connect(executor):
-            print("SWQA_LINK_REPORT " + json.dumps(self.report()), flush=True)
+            write_report(self.settings.report, self.report())
             return ExitCode.OK if stop_requested() else ExitCode.GRAPH_INCOMPLETE
         while rclpy.ok() and not stop_requested():
             due = self.link.next_due() if self.mode == "realtime" else None
@@ -255,7 +201,7 @@ class LinkRelay(Node):
             while (due := self.link.next_due()) is not None:
                 time.sleep(max(0.0, due - time.monotonic()))
                 self.release()
-        print("SWQA_LINK_REPORT " + json.dumps(self.report()), flush=True)
+        write_report(self.settings.report, self.report())
         return ExitCode.OK
 
     def report(self):

@@ -22,10 +22,12 @@ be matching the plant's topics, which are latched, so its answer comes.
 Times are wall-clock seconds (``time.monotonic``); the node passes them in.
 """
 
+import enum
 import math
 from dataclasses import dataclass, field
 
-__all__ = ["StartGate", "CommandArbiter", "Publisher", "MODES", "FAILSAFES"]
+__all__ = ["StartGate", "Gate", "GateVerdict", "CommandArbiter", "Publisher", "MODES",
+           "FAILSAFES"]
 
 MODES = ("lock_step", "realtime")
 FAILSAFES = ("hover", "hold")
@@ -44,10 +46,28 @@ class Publisher:
         return self.node or f"a node not yet named, GID {self.gid.hex()}"
 
 
+class Gate(enum.Enum):
+    """What the start gate says: wait for the graph, start, or give up."""
+
+    WAIT = "wait"
+    START = "start"
+    FAIL = "fail"
+
+
+@dataclass(frozen=True)
+class GateVerdict:
+    """The start gate's answer: ``state`` (a Gate) and, for FAIL, the ``reason``."""
+
+    state: Gate
+    reason: str = ""
+
+
+_WAIT, _START = GateVerdict(Gate.WAIT), GateVerdict(Gate.START)
+
+
 @dataclass
 class StartGate:
-    """Conditions before the first step. ``check`` returns ``"wait"``, ``"start"`` or
-    ``"fail: <reason>"``."""
+    """Conditions before the first step. ``check`` returns a GateVerdict."""
 
     expected: dict                # condition -> required count, e.g. {"state subscribers": 1}
     settle: float                 # [s] all conditions held this long before the start
@@ -60,10 +80,11 @@ class StartGate:
         timed_out = now - self.opened > self.timeout
         if len(command_publishers) > 1:
             if any(p.node is None for p in command_publishers) and not timed_out:
-                return "wait"           # name them first
+                return _WAIT            # name them first
             names = ", ".join(sorted(p.label for p in command_publishers))
-            return (f"fail: {len(command_publishers)} publishers of the command topic "
-                    f"({names}); exactly one controller may command the plant")
+            return GateVerdict(Gate.FAIL, f"{len(command_publishers)} publishers of the "
+                               f"command topic ({names}); exactly one controller may "
+                               f"command the plant")
         missing = [f"{need} {name} (have {counts.get(name, 0)})"
                    for name, need in self.expected.items() if counts.get(name, 0) < need]
         if not command_publishers:
@@ -71,13 +92,14 @@ class StartGate:
         if missing or any(p.node is None for p in command_publishers):
             self.complete_since = None
             if timed_out:
-                return "fail: graph incomplete after start_timeout: missing " + "; ".join(missing)
-            return "wait"
+                return GateVerdict(Gate.FAIL, "graph incomplete after start_timeout: "
+                                   "missing " + "; ".join(missing))
+            return _WAIT
         if self.complete_since is None:
             self.complete_since = now
         # Matching is asynchronous on each side: the writers see the readers now; the
         # readers need a moment to see the writers before the first sample.
-        return "start" if now - self.complete_since >= self.settle else "wait"
+        return _START if now - self.complete_since >= self.settle else _WAIT
 
 
 @dataclass
@@ -103,12 +125,6 @@ class CommandArbiter:
     last_valid_wall: float = 0.0
     next_tick_wall: float = math.inf
     log: list = field(default_factory=list)   # reasons of every refusal, for the node's log
-
-    def __post_init__(self):
-        if self.mode not in MODES:
-            raise ValueError(f"mode {self.mode!r} unknown; valid: {', '.join(MODES)}")
-        if self.failsafe not in FAILSAFES:
-            raise ValueError(f"failsafe {self.failsafe!r} unknown; valid: {', '.join(FAILSAFES)}")
 
     # -- start and graph changes --------------------------------------------------------
     def start(self, controller, now):

@@ -8,63 +8,67 @@ scenario's sensors), the true PlantState, and /clock.
 
 What to apply and when to advance is decided by swqa_plant.arbiter (ROS-free): the start
 gate, one controller only, sequence checks, the watchdog and the failsafe. This node
-wires it: it reads commands through a RawReader (each message with its
-publisher's GID), waits for them with a deadline (the next real-time period or the
-watchdog), and publishes. It runs its own loop rather than timers, so the watchdog fires
-at its deadline, not at the next poll. Modes: ``lock_step`` (advance when the answer to
-the current state is in: deterministic, as fast as the middleware allows) and
-``realtime`` (advance on the wall clock). The plant owns the clock: no sim time here.
+wires it: it reads commands through a RawReader (each message with its publisher's GID)
+and is a loop node (swqa_graph.container): its loop waits for them with a deadline (the
+next real-time period or the watchdog) rather than timers, so the watchdog fires at its
+deadline, not at the next poll. Alone or composed with the reference, the controller
+and the recorder in one process, it runs the same. Modes: ``lock_step`` (advance when
+the answer to the current state is in: deterministic, as fast as the middleware allows)
+and ``realtime`` (advance on the wall clock). The plant owns the clock: no sim time here.
 """
 
 import json
 import time
 
 import numpy as np
-from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Bool
 from swqa_msgs.msg import ControlCommand, MeasuredState, PlantState
 
-from swqa_core.errors import SwqaError
 from swqa_core.sim.plant import PlantSimulator, initial_state
 from swqa_graph import topics
 from swqa_graph.rcl_reader import RawReader
+from swqa_graph.container import LoopNode
 from swqa_graph.conversions import (clock_cdr, decode_command, measured_state_cdr,
                                     plant_state_cdr)
 from swqa_graph.exit_codes import ExitCode
-from swqa_graph.parameters import declare, declare_scenario, reject_undeclared
+from swqa_graph.parameters import SwqaNode, declare_node_parameters
 from swqa_graph.processes import process_age
+from swqa_graph.reports import progress_line, write_report
 from swqa_graph.scenario_topic import announce_scenario
-from swqa_graph.spin import main_wrapper, stop_requested
-from swqa_plant.arbiter import FAILSAFES, MODES, CommandArbiter, Publisher, StartGate
+from swqa_graph.spin import loop_main
+from swqa_plant.arbiter import CommandArbiter, Gate, Publisher, StartGate
+from swqa_plant.settings import PlantSettings
 
 _GATE_POLL = 0.01          # [s] how often the start gate looks at the graph
 _GRAPH_POLL = 0.05         # [s] how often a running plant looks for new command publishers
 _PROGRESS = 0.25           # [s of sim time] between progress lines
 
 
-class PlantNode(Node):
-    def __init__(self):
+class PlantNode(SwqaNode, LoopNode):
+    ends_by_itself = True
+
+    def __init__(self, wakeup=None, **node_options):
         # Where the run's start-up goes [s]: this process's start to here (interpreter,
         # imports, rclpy init), the node's construction, the wait for the graph.
         self.start_up = {"imports": process_age()}
-        super().__init__("swqa_plant")
-        self.scenario = sc = declare_scenario(self)
-        self._declare_node_parameters()
-        reject_undeclared(self)
+        super().__init__("swqa_plant", **node_options)
+        given = declare_node_parameters(self, PlantSettings)
+        self.scenario = sc = given.scenario
+        self.settings = st = given.settings
         self.sim = sim = sc.simulation
         self.plant = PlantSimulator(sc, initial_state(sc.reference_path().sample(0.0)))
         self.arbiter = CommandArbiter(
-            mode=self.mode, control_period=1.0 / sim.control_rate,
-            command_timeout=self.command_timeout, failsafe=self.failsafe,
-            hover=(sc.aircraft.weight, 0.0), realtime_factor=self.realtime_factor,
-            first_command_timeout=self.start_timeout)
+            mode=st.mode, control_period=1.0 / sim.control_rate,
+            command_timeout=st.command_timeout, failsafe=st.failsafe,
+            hover=(sc.aircraft.weight, 0.0), realtime_factor=st.realtime_factor,
+            first_command_timeout=st.start_timeout)
         self.gate = StartGate(
-            expected={"state subscribers": self.expected_state_subscribers,
-                      "measured-state subscribers": self.expected_measured_subscribers,
-                      "clock subscribers": self.expected_clock_subscribers,
-                      "recorder ready": 1 if self.wait_for_recorder else 0},
-            settle=self.start_settle, timeout=self.start_timeout, opened=time.monotonic())
+            expected={"state subscribers": st.expected_state_subscribers,
+                      "measured-state subscribers": st.expected_measured_subscribers,
+                      "clock subscribers": st.expected_clock_subscribers,
+                      "recorder ready": 1 if st.wait_for_recorder else 0},
+            settle=st.start_settle, timeout=st.start_timeout, opened=time.monotonic())
         self.finished = False
         self.exit_code = ExitCode.OK
         self.period = None              # PeriodReport of the period that ended now
@@ -76,88 +80,47 @@ class PlantNode(Node):
         self.state_pub = self.create_publisher(PlantState, topics.PLANT_STATE, qos)
         self.measured_pub = self.create_publisher(MeasuredState, topics.MEASURED_STATE, qos)
         self.clock_pub = self.create_publisher(Clock, topics.CLOCK, qos)
-        self.commands = RawReader(self, ControlCommand, topics.COMMAND, topics.DATA_QOS)
-        if self.wait_for_recorder:
+        self.commands = RawReader(self, ControlCommand, topics.COMMAND, topics.DATA_QOS, wakeup)
+        self.spinning = True            # until the gate opens: the recorder's ready signal
+        self.next_gate = self.next_graph_poll = time.monotonic()
+        if st.wait_for_recorder:
             self.create_subscription(Bool, topics.RECORDER_READY, self.on_recorder_ready,
                                      topics.LATCHED_QOS)
         announce_scenario(self, sc)
         self.get_logger().info(
-            f"scenario {sc.name}: {self.mode}, {sim.control_steps} periods of "
+            f"scenario {sc.name}: {st.mode}, {sim.control_steps} periods of "
             f"{1.0 / sim.control_rate:g} s, RK4 at {sim.plant_rate:g} Hz, disturbance "
             f"{sc.disturbance.type}; QoS of its states and /clock {topics.describe_qos(qos)}, "
             f"of the command {topics.describe_qos(topics.DATA_QOS)}")
         self.start_up["node"] = process_age() - self.start_up["imports"]
 
-    def _declare_node_parameters(self):
-        self.mode = declare(self, "mode", "lock_step", "lock_step or realtime",
-                            additional_constraints="one of: " + ", ".join(MODES))
-        self.command_timeout = declare(
-            self, "command_timeout", 1.0,
-            "[s] wall time without a valid command before the failsafe applies")
-        self.failsafe = declare(self, "failsafe", "hover",
-                                "after command_timeout: hover (F = m g, Tq = 0) or hold",
-                                additional_constraints="one of: " + ", ".join(FAILSAFES))
-        self.realtime_factor = declare(self, "realtime_factor", 1.0,
-                                       "[-] sim seconds per wall second in realtime mode")
-        self.expected_state_subscribers = declare(
-            self, "expected_state_subscribers", 0,
-            "[-] subscribers of the true plant state to wait for before the first step")
-        self.expected_measured_subscribers = declare(
-            self, "expected_measured_subscribers", 1,
-            "[-] subscribers of the measured state (the controller) to wait for")
-        self.expected_clock_subscribers = declare(
-            self, "expected_clock_subscribers", 0,
-            "[-] subscribers of /clock to wait for before the first step")
-        self.wait_for_recorder = declare(self, "wait_for_recorder", False,
-                                         "wait for the recorder's ready signal before starting")
-        self.start_timeout = declare(self, "start_timeout", 30.0,
-                                     "[s] how long to wait for the graph before giving up")
-        self.start_settle = declare(
-            self, "start_settle", 0.05,
-            "[s] wait after the graph is complete, so readers finish matching too")
-        checks = [("mode", self.mode in MODES, f"one of {', '.join(MODES)}"),
-                  ("failsafe", self.failsafe in FAILSAFES, f"one of {', '.join(FAILSAFES)}")]
-        for name in ("command_timeout", "realtime_factor", "start_timeout"):
-            value = getattr(self, name)
-            checks.append((name, 0 < value < float("inf"), "a positive finite number"))
-        checks.append(("start_settle", 0.0 <= self.start_settle < 60.0, "in [0, 60) s"))
-        for name in ("expected_state_subscribers", "expected_measured_subscribers",
-                     "expected_clock_subscribers"):
-            checks.append((name, getattr(self, name) >= 0, "an integer >= 0"))
-        for name, ok, what in checks:
-            if not ok:
-                raise SwqaError(f"parameter {name} must be {what}, got {getattr(self, name)!r}")
-
     def on_recorder_ready(self, msg):
         self.recorder_ready = bool(msg.data)
 
-    # -- the loop -----------------------------------------------------------------------
-    def run(self, executor):
-        """Wait for the graph, then fly; return the exit code."""
-        import rclpy
+    # -- the loop (swqa_graph.container) ----------------------------------------------
+    def take(self):
+        """Handle the commands waiting, once the run has started."""
+        if self.arbiter.controller is None:
+            return 0
+        return self._take_commands()
 
-        def going():
-            return rclpy.ok() and not stop_requested() and not self.finished
+    def due(self):
+        if self.finished:
+            return float("inf")
+        if self.arbiter.controller is None:
+            return self.next_gate
+        return min(self.arbiter.deadline(), self.next_graph_poll)
 
-        while going() and self.arbiter.controller is None:
-            executor.spin_once(timeout_sec=0)
+    def on_time(self, now):
+        if self.arbiter.controller is None:
             self._open_gate()
-            if self.arbiter.controller is None and not self.finished:
-                self.commands.wait(time.monotonic() + _GATE_POLL)
-        next_graph_poll = time.monotonic()
-        while going():
-            now = time.monotonic()
-            if now >= next_graph_poll:
-                executor.spin_once(timeout_sec=0)
-                self._watch_publishers()
-                next_graph_poll = now + _GRAPH_POLL
-            deadline = min(self.arbiter.deadline(), next_graph_poll)
-            if not self._take_commands():
-                self.commands.wait(deadline)
-                self._take_commands()
-            if time.monotonic() >= self.arbiter.deadline() and self.arbiter.on_time(time.monotonic()):
-                self.step_period()
-        return self.exit_code
+            self.next_gate = now + _GATE_POLL
+            return
+        if now >= self.next_graph_poll:
+            self._watch_publishers()
+            self.next_graph_poll = now + _GRAPH_POLL
+        if now >= self.arbiter.deadline() and self.arbiter.on_time(now):
+            self.step_period()
 
     def _open_gate(self):
         counts = {"state subscribers": self.state_pub.get_subscription_count(),
@@ -166,14 +129,16 @@ class PlantNode(Node):
                   "recorder ready": int(self.recorder_ready)}
         publishers = self._command_publishers()
         verdict = self.gate.check(counts, publishers, time.monotonic())
-        if verdict == "wait":
+        if verdict.state is Gate.WAIT:
             return
-        if verdict.startswith("fail"):
-            self.get_logger().error(verdict[len("fail: "):])
+        if verdict.state is Gate.FAIL:
+            self.get_logger().error(verdict.reason)
             self.exit_code = ExitCode.GRAPH_INCOMPLETE
             self.finished = True
+            write_report(self.settings.report, {"start_gate": verdict.reason})
             return
         self.arbiter.start(publishers[0], time.monotonic())
+        self.spinning = False
         self.run_wall_start = time.monotonic()
         self.start_up["graph"] = process_age() - sum(self.start_up.values())
         self.get_logger().info(f"graph complete: starting; commands from {publishers[0].label}")
@@ -189,13 +154,13 @@ class PlantNode(Node):
                                     f"{p.label}; its commands are ignored and the run fails")
 
     def _take_commands(self):
-        """Handle every command waiting; True if there was one."""
-        took = False
+        """Handle every command waiting; how many there were."""
+        took = 0
         while True:
             item = self.commands.take()
             if item is None:
                 return took
-            took = True
+            took += 1
             data, gid = item[:2]
             if self.finished:
                 continue
@@ -239,6 +204,7 @@ class PlantNode(Node):
             self.get_logger().error(f"plant state diverged at t={t:g} s: {state}")
             self.exit_code = ExitCode.DIVERGED
             self.finished = True
+            write_report(self.settings.report, {"diverged_at": t, "periods": n})
             return
         a = self.arbiter
         health = {"rejected": a.rejected, "late": a.late, "stale": a.stale, "foreign": a.foreign}
@@ -252,7 +218,7 @@ class PlantNode(Node):
             self.plant.disturbance_at(t), health))
         self.clock_pub.publish(clock_cdr(t))
         if n % self.progress_every == 0:
-            print(f"SWQA_PROGRESS {t:.3f} {self.sim.duration:.3f}", flush=True)
+            print(progress_line(t, self.sim.duration), flush=True)
 
     def finish(self):
         if self.finished:
@@ -274,14 +240,14 @@ class PlantNode(Node):
         if a.foreign_publishers:
             self.exit_code = ExitCode.FOREIGN_COMMANDS
         self.get_logger().info("finished: " + json.dumps(summary))
-        print("SWQA_PLANT_SUMMARY " + json.dumps(summary), flush=True)
+        write_report(self.settings.report, summary)
 
     def close(self):
         self.commands.close()
 
 
 def main(args=None):
-    main_wrapper(PlantNode, "plant_node", args=args, body=PlantNode.run)
+    loop_main(PlantNode, "plant_node", args=args)
 
 
 if __name__ == "__main__":

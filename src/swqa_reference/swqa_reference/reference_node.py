@@ -10,21 +10,20 @@ the lock-step's two cores). The node then stays up, so a late subscriber still g
 whole path, until it is stopped.
 """
 
-from rclpy.node import Node
 from swqa_msgs.msg import ReferenceState
 
 from swqa_graph import topics
 from swqa_graph.conversions import reference_cdr
-from swqa_graph.parameters import declare_scenario, reject_undeclared
+from swqa_graph.container import LoopNode
+from swqa_graph.parameters import SwqaNode, declare_node_parameters
 from swqa_graph.scenario_topic import announce_scenario
-from swqa_graph.spin import main_wrapper
+from swqa_graph.spin import loop_main
 
 
-class ReferenceNode(Node):
-    def __init__(self):
-        super().__init__("swqa_reference")
-        self.scenario = declare_scenario(self)
-        reject_undeclared(self)
+class ReferenceNode(SwqaNode, LoopNode):
+    def __init__(self, wakeup=None, **node_options):
+        super().__init__("swqa_reference", **node_options)
+        self.scenario = declare_node_parameters(self).scenario
         path = self.scenario.reference_path()
         sim = self.scenario.simulation
         ticks = sim.control_steps + 1
@@ -39,7 +38,7 @@ class ReferenceNode(Node):
 
 
 def main(args=None):
-    main_wrapper(ReferenceNode, "reference_node", args=args)
+    loop_main(ReferenceNode, "reference_node", args=args)
 
 
 if __name__ == "__main__":

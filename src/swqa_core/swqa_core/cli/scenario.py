@@ -2,25 +2,21 @@
 
     swqa-scenario keys [--markdown]                 every key: type, unit, default, range, doc
     swqa-scenario show S2 [--set k=v ...] [--sources]   the resolved scenario as YAML
-    swqa-scenario params S2 [--set k=v ...]         the same as a ROS 2 --params-file
 
-``show`` writes a scenario file that needs nothing else (fly it by path); ``params``
-writes what swqa-run hands every node, for starting the nodes by hand with
-``--ros-args --params-file``. Exit 2, with the key and where its value came from, for an
-invalid scenario.
+``show`` writes a scenario file that needs nothing else (fly it by path). The same as a
+ROS 2 ``--params-file``, what swqa-run hands every node: ``swqa-params`` (swqa_bringup).
+Exit 2, with the key and where its value came from, for an invalid scenario.
 """
 
 import argparse
 import sys
 
-import yaml
-
 from ..analysis.docblocks import update_blocks
 from ..errors import SwqaError
-from ..scenario import load_scenario, nested, scenario_keys, to_yaml
+from ..scenario import load_scenario, scenario_keys, to_yaml
 from ..schema import describe
 
-__all__ = ["main", "keys_markdown", "ros_params_yaml"]
+__all__ = ["main", "keys_markdown"]
 
 
 def _default_text(key):
@@ -49,15 +45,6 @@ def keys_markdown():
     return lines
 
 
-def ros_params_yaml(scenario, node="/**"):
-    """A ROS 2 parameters file that sets every key of ``scenario`` (and ``scenario: ''``,
-    so a node reads nothing else)."""
-    params = {"scenario": ""}
-    params.update(nested(scenario.flat()))
-    return yaml.safe_dump({node: {"ros__parameters": params}}, sort_keys=False,
-                          default_flow_style=None, width=100)
-
-
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="swqa-scenario", description=__doc__.split("\n\n")[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -65,14 +52,18 @@ def main(argv=None):
     k.add_argument("--markdown", action="store_true", help="as the table of docs/scenarios.md")
     k.add_argument("--update-doc", metavar="PATH",
                    help="rewrite the generated key table of this file (docs/scenarios.md)")
-    for name in ("show", "params"):
-        p = sub.add_parser(name, help=f"{name} a resolved scenario")
-        p.add_argument("scenario", help="name under config/scenarios/ or YAML path")
-        p.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
-        if name == "show":
-            p.add_argument("--sources", action="store_true",
-                           help="list where each value that is not a default comes from")
+    p = sub.add_parser("show", help="show a resolved scenario")
+    p.add_argument("scenario", help="name under config/scenarios/ or YAML path")
+    p.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
+    p.add_argument("--sources", action="store_true",
+                   help="list where each value that is not a default comes from")
+    sub.add_parser("params", help="moved: swqa-params SCENARIO writes the params file",
+                   add_help=False, prefix_chars="\0").add_argument("rest", nargs="*")
     args = parser.parse_args(argv)
+    if args.command == "params":
+        print("swqa-scenario: the ROS params file is now written by swqa-params SCENARIO "
+              "[--set ...] (swqa_bringup)", file=sys.stderr)
+        return 2
     if args.command == "keys":
         if args.update_doc:
             update_blocks(args.update_doc, {"keys": keys_markdown()})
@@ -88,9 +79,6 @@ def main(argv=None):
     except (SwqaError, FileNotFoundError) as exc:
         print(f"swqa-scenario: {exc}", file=sys.stderr)
         return 2
-    if args.command == "params":
-        print(ros_params_yaml(scenario), end="")
-        return 0
     print(to_yaml(scenario), end="")
     if args.sources:
         print("# where the values come from (all others: their defaults)")

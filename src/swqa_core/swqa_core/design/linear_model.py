@@ -22,6 +22,7 @@ import math
 import numpy as np
 
 from ..errors import ParameterError
+from ..schema import unknown_value
 
 __all__ = ["DESIGN_MODELS", "input_matrix", "output_matrix", "linearize", "model_matrices"]
 
@@ -55,8 +56,7 @@ def linearize(model, ref, frame_angle, design_model="jacobian"):
     The position columns are zero: the dynamics do not depend on position.
     """
     if design_model not in DESIGN_MODELS:
-        raise ParameterError(f"design model {design_model!r} unknown; "
-                             f"valid: {', '.join(DESIGN_MODELS)}")
+        raise ParameterError(unknown_value(f"design model {design_model!r}", DESIGN_MODELS))
     p = model.params
     m = p.mass
     speed, gamma, alpha, thrust = ref.speed, ref.gamma, ref.alpha, ref.thrust

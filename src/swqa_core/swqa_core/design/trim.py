@@ -12,6 +12,7 @@ Along the path the wind-axes balance of (II.6) is
 import math
 
 from ..errors import DesignError
+from ..schema import unknown_value
 
 __all__ = ["TRIM_METHODS", "solve_trim", "small_angle_alpha"]
 
@@ -53,7 +54,7 @@ def solve_trim(model, speed, speed_rate, gamma, gamma_rate, method="small_angle"
         else:
             raise DesignError(f"exact trim did not converge at V={speed} m/s, G={gamma} rad")
     elif method != "small_angle":
-        raise ValueError(f"unknown trim method {method!r}; valid: {', '.join(TRIM_METHODS)}")
+        raise ValueError(unknown_value(f"trim method {method!r}", TRIM_METHODS))
     lift, drag, aero_m = model.forces(speed, alpha)
     thrust = (drag + along) / math.cos(alpha)
     return alpha, thrust, lift, drag, aero_m
