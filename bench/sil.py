@@ -1,7 +1,8 @@
 """SIL speed, all in one run: the middleware's lock-step limit, the graph's lock-step
-real-time factor with and without the recorder, the start-up and shutdown cost of
-swqa-run, the real-time mode's period, the plant's compute per control period (S2 and
-S2_real), and the CDR codec against rosbags' serializer.
+real-time factor with and without the recorder, swqa-run's RTF and start-up and shutdown
+cost with one process per node and composed (side by side, interleaved), the real-time
+mode's period, the plant's compute per control period (S2 and S2_real), and the CDR codec
+against rosbags' serializer.
 
     python bench/sil.py [--repeats 3] [--dds-profile PATH|none]
 
@@ -58,15 +59,17 @@ def fly(scenario, *plant_args, dds_profile=None, sets=()):
         return plant.report()
 
 
-def swqa_run(scenario="S2"):
-    """swqa-run as a user runs it: (its wall time [s], the plant's summary, the wall time
-    of each phase of run_scenario [s])."""
+def swqa_run(scenario="S2", composed=None):
+    """swqa-run as a user runs it (``composed``: None, "nodes" or "all", its --composed):
+    (its wall time [s], the plant's summary, the wall time of each phase of run_scenario
+    [s])."""
     with tempfile.TemporaryDirectory() as bags:
         out = Path(bags) / "summary.json"
         env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
         started = time.monotonic()
+        extra = ["--composed", composed] if composed else []
         subprocess.run([str(executable("swqa_bringup", "swqa-run")), scenario, "--bag", "b",
-                        "--bags-dir", bags, "--json", str(out)], capture_output=True,
+                        "--bags-dir", bags, "--json", str(out), *extra], capture_output=True,
                        check=True, env=env, timeout=300)
         wall = time.monotonic() - started
         summary = json.loads(out.read_text())
@@ -231,13 +234,25 @@ def main():
         print(f"lock-step S2 at {label}, no recorder: {steps} steps, wall {wall:.3f} s, RTF "
               f"{rtf:.2f} (median of {args.repeats}); {wall / steps * 1e3:.3f} ms per step = "
               f"{wall / steps / (rt['median_ms'] * 1e-3):.2f} round trips")
-    runs = [swqa_run("S2") for _ in range(args.repeats)]
-    rtf = statistics.median(p["realtime_factor"] for _, p, _ in runs)
-    overhead = statistics.median(wall - p["wall_time"] for wall, p, _ in runs)
-    total = statistics.median(wall for wall, _, _ in runs)
-    print(f"swqa-run S2 (with the recorder): RTF {rtf:.2f} = {rtf / limit:.0%} of the limit "
-          f"measured above (target >= 60 %); whole command {total:.2f} s, of which start-up "
-          f"and shutdown {overhead:.2f} s (target <= 1.5 s) (medians of {args.repeats})")
+    modes = {None: "one process per node", "nodes": "--composed (reference, controller, "
+             "plant in one process; the recorder apart)", "all": "--composed all (the "
+             "recorder in that process too)"}
+    by_mode = {}
+    for _ in range(args.repeats):           # interleaved: the same load for each mode
+        for mode in modes:
+            by_mode.setdefault(mode, []).append(swqa_run("S2", mode))
+    for mode, label in modes.items():
+        these = by_mode[mode]
+        rtf = statistics.median(p["realtime_factor"] for _, p, _ in these)
+        overhead = statistics.median(wall - p["wall_time"] for wall, p, _ in these)
+        total = statistics.median(wall for wall, _, _ in these)
+        target = "" if mode is None else (
+            f" (targets: >= 60 % {'met' if rtf / limit >= 0.6 else 'NOT met'}, <= 1.0 s "
+            f"{'met' if overhead <= 1.0 else 'NOT met'})")
+        print(f"swqa-run S2, {label}, with the recorder: RTF {rtf:.2f} = {rtf / limit:.0%} of "
+              f"the limit measured above; whole command {total:.2f} s, of which start-up "
+              f"and shutdown {overhead:.2f} s (medians of {args.repeats}){target}")
+    runs = by_mode[None]
     parts = {"its own start and exit (interpreter, imports, scenario, summary)":
              [wall - sum(ph.values()) for wall, _, ph in runs],
              "the domain lease": [ph["lease"] for _, _, ph in runs],

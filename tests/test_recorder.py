@@ -2,6 +2,7 @@
 by SIGINT loses nothing received; SIGKILL leaves a file readable to its last chunk."""
 
 import dataclasses
+import json
 import os
 import signal
 import subprocess
@@ -14,6 +15,7 @@ from swqa_msgs.msg import ControlCommand, PlantState, ReferenceState
 
 from graph_helpers import start_graph, subscribe, summary, wait_for_output
 from swqa_bag.bag_reader import read_bag
+from swqa_core.scenario import load_scenario
 from swqa_graph import topics
 from swqa_graph.processes import executable
 
@@ -167,3 +169,41 @@ def test_topic_that_never_appears(graph, tmp_path):
     report = summary(recorder)
     assert report["missing"] == ["/swqa/never"]
     assert read_bag(bag).messages == {}
+
+
+@pytest.fixture
+def small_disk(tmp_path):
+    """A 400 kB file system of the test's own (tmpfs; the bag of S2 is about 800 kB),
+    unmounted at the end; the test is skipped where mounting is not allowed."""
+    disk = tmp_path / "disk"
+    disk.mkdir()
+    mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=400k", "tmpfs", str(disk)],
+                             capture_output=True, text=True)
+    if mounted.returncode != 0:
+        pytest.skip(f"cannot mount a tmpfs here: {mounted.stderr.strip()}")
+    yield disk
+    subprocess.run(["umount", "-l", str(disk)], check=True)
+
+
+def test_a_full_disk_is_reported_and_the_bag_keeps_what_was_written(graph, probe, small_disk):
+    """The disk fills during the flight: the recorder says so once, records no further,
+    exits 1 at the stop with the error in its report, and what reached the disk reads
+    back; the flight itself goes on."""
+    bag = small_disk / "full"
+    recorder = graph.start("recorder", "swqa_bag", "recorder", "-p", f"bag:={bag}",
+                           "-p", "flush_period:=0.05")
+    plant = start_graph(graph, load_scenario("S2"), "-p", "wait_for_recorder:=true",
+                        state_subscribers=1, probe=probe)
+    assert plant.wait(120) == 0, plant.output()[-1500:]
+    assert wait_for_output(recorder, "cannot write", 30), recorder.output()[-1500:]
+    recorder.send(signal.SIGINT)
+    assert recorder.wait(30) == 1, recorder.output()[-1500:]
+    out = recorder.output()
+    errors = [line for line in out.splitlines() if "ERROR" in line and "cannot write" in line]
+    assert len(errors) == 1 and "Traceback" not in out
+    report = summary(recorder)
+    assert "No space left on device" in report["error"]
+    states = report["topics"][topics.PLANT_STATE]
+    assert 0 < states["written"] < states["received"] == 1001
+    contents = read_bag(bag)          # the file as it was when the disk filled: recovered
+    assert contents.recovered and 0 < contents.count(topics.PLANT_STATE) <= states["written"]

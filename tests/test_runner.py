@@ -204,3 +204,44 @@ def test_a_campaign_flight_flies_again_through_the_graph(tmp_path):
     assert metric_differences(summary["metrics"], {k: row[k] for k in common}, 1e-9) == []
     assert summary["metrics"]["max_thrust_over_weight"] != pytest.approx(
         offline_metrics(load_scenario("S2"))["max_thrust_over_weight"])   # mass varied
+
+
+def _payloads(bag, decoded=False):
+    """{topic: [CDR payload, ...]} of a bag, with each ControllerStatus's compute time
+    (the wall time of a step, never the same twice) set to 0; ``decoded``: each message
+    decoded and encoded again by the codec (its fields, whatever its padding)."""
+    from swqa_bag.bag_reader import read_raw
+    from swqa_bag.recorder_node import message_class
+    from swqa_graph.cdr import CdrCodec
+    raw = read_raw(bag)
+    codecs = {t: CdrCodec(message_class(type_name)) for t, type_name in raw.types.items()}
+    out = {}
+    for topic, _, data in raw.messages:
+        if topic == "/swqa/controller/status":
+            record = codecs[topic].decode(data)._replace(compute_time=0.0)
+            data = codecs[topic].encode(record)
+        if decoded:
+            data = codecs[topic].encode(codecs[topic].decode(data))
+        out.setdefault(topic, []).append(bytes(data))
+    return out
+
+
+@pytest.mark.parametrize("name", ["S2", "S2_real"])
+def test_composed_and_separate_processes_record_the_same_bag(tmp_path, name):
+    """--composed (reference, controller and plant in one process) records the very bytes
+    that one process per node records; --composed all (the recorder in that process too)
+    the same messages (Fast DDS hands a reader in the writer's own process the payload
+    without the trailing CDR padding, so only the padding may differ)."""
+    runs = {}
+    for mode in ("separate", "nodes", "all"):
+        args = [] if mode == "separate" else ["--composed", mode]
+        proc, summary = run(tmp_path, name, "--bag", mode, *args)
+        assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+        assert not summary["failures"]
+        runs[mode] = tmp_path / mode
+    separate = _payloads(runs["separate"])
+    assert len(separate) == 7 and len(separate["/swqa/plant/state"]) == 1001
+    assert _payloads(runs["nodes"]) == separate
+    assert _payloads(runs["all"], decoded=True) == _payloads(runs["separate"], decoded=True)
+    log = (tmp_path / ".nodes_logs" / "composed.log").read_text()
+    assert "swqa_plant" in log and "swqa_controller" in log    # one process, both nodes
