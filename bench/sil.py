@@ -281,7 +281,9 @@ def main():
     r = fly("S2", "-p", "mode:=realtime", dds_profile=args.dds_profile)
     print(f"real-time S2 at 200 Hz: wall {r['wall_time']:.3f} s, period p50 "
           f"{r['period_p50'] * 1e3:.3f} ms, p99 {r['period_p99'] * 1e3:.3f} ms, max "
-          f"{r['period_max'] * 1e3:.3f} ms, late commands {r['late']}")
+          f"{r['period_max'] * 1e3:.3f} ms; each period began after its time by p50 "
+          f"{r['schedule_lag_p50'] * 1e3:.3f} ms, max {r['schedule_lag_max'] * 1e3:.3f} ms "
+          f"(load average {os.getloadavg()[0]:.2f}); late commands {r['late']}")
     c = codec_against_rosbags()
     print(f"PlantState CDR: swqa_graph.cdr encode {c['ours_encode']:.1f} us, decode "
           f"{c['ours_decode']:.1f} us; rosbags serialize {c['rosbags_encode']:.1f} us, "

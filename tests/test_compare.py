@@ -8,7 +8,7 @@ import subprocess
 from pathlib import Path
 
 from metric_checks import metric_differences
-from swqa_core.analysis.comparison import blocks, compare, sensitivity
+from swqa_core.analysis.comparison import blocks, compare, comparison_figure, sensitivity
 from swqa_core.analysis.outcome import JUDGING_HORIZON
 from swqa_core.analysis.docblocks import stale_blocks
 from swqa_core.analysis.transition import transition_metrics
@@ -39,8 +39,31 @@ def test_table_metrics_are_the_offline_flights(tmp_path):
         assert metric_differences(metrics, expected, 1e-12) == [], key
         assert re.search(rf"\| {name} +\| {law} +\| {expected['outcome']} +\|", proc.stdout)
     for name in ("S1", "S2_gust"):
-        assert (tmp_path / f"compare_{name}.png").stat().st_size > 10_000
+        png = tmp_path / f"compare_{name}.png"
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "| S1       | px4" in proc.stdout
+
+
+def test_the_figure_draws_each_laws_flight():
+    """Each panel of a comparison figure holds each law's own series, labelled with its
+    outcome, and the dot of level flight where the flight reached it."""
+    import numpy as np
+    results = compare(("lq", "trim"), ("S1",))
+    fig = comparison_figure(results, "S1")
+    position, airspeed, alpha, thrust = fig.axes
+    for law in ("lq", "trim"):
+        _, res, m = results[(law, "S1")]
+        r = res.record
+        label = f"{law}: {m['outcome']}"
+        lines = {panel: next(li for li in panel.get_lines() if li.get_label() == label)
+                 for panel in fig.axes}
+        assert np.array_equal(lines[position].get_ydata(), -r.state[:, 1])
+        assert np.array_equal(lines[airspeed].get_ydata(), np.hypot(r.state[:, 2], r.state[:, 3]))
+        assert np.array_equal(lines[alpha].get_ydata(), np.degrees(r.alpha))
+        assert np.array_equal(lines[thrust].get_ydata(), r.thrust)
+    dots = [li for li in position.get_lines() if li.get_marker() == "o"]
+    assert len(dots) == 1                          # lq reached level flight, trim did not
+    assert results[("trim", "S1")][2]["outcome"] == "fell"
 
 
 def test_graph_flies_the_offline_numbers(tmp_path):

@@ -7,7 +7,10 @@ from pathlib import Path
 
 import pytest
 
+from swqa_core.analysis.metrics import scenario_metrics
 from swqa_core.paper_values import EIG_V5, F_V4, TABLE_I
+from swqa_core.scenario import load_scenario
+from swqa_core.sim.simulate import simulate
 from swqa_core.analysis.docblocks import stale_blocks
 from swqa_core.analysis.reproduce import blocks
 
@@ -35,11 +38,19 @@ def test_json_contents(reproduced):
     assert max(abs(a - b) for a, b in zip(r["table1"]["paper"], TABLE_I)) <= 0.02
     assert set(r["bj_gains"]) == {"k11", "k12", "k21", "k22", "k23", "k24"}
     assert len(r["filter_eigenvalues"]) == 6
+    committed = json.loads((ROOT / "docs" / "reproduction.json").read_text())["table2"]
     for name in ("S1", "S2", "S3"):
         row = r["table2"][name]
-        for key in ("iae_y", "iae_dy", "max_thrust_over_weight", "min_thrust", "alpha_min_deg",
-                    "alpha_max_deg", "final_speed", "final_gamma_deg"):
-            assert isinstance(row[key], float)
+        sc = load_scenario(name)
+        flown = scenario_metrics(simulate(sc).record, sc)
+        for key in ("iae_y", "iae_dy", "iae_y_l1", "iae_dy_l1", "max_thrust_over_weight",
+                    "min_thrust", "alpha_min_deg", "alpha_max_deg", "final_speed",
+                    "final_gamma_deg"):
+            assert row[key] == flown[key], (name, key)          # what the flight gives
+            # and what docs/reproduction.json holds, to another machine's last bits
+            assert row[key] == pytest.approx(committed[name][key], rel=1e-9, abs=1e-12), \
+                (name, key)
+        assert row["outcome"] == committed[name]["outcome"] == "success"
 
 
 def test_printout_has_every_table(reproduced):

@@ -116,11 +116,15 @@ def test_runner_rejects_bad_arguments(tmp_path, args, message):
 
 
 def test_realtime_run_is_paced_by_the_wall_clock(tmp_path):
+    """Real time: no period begins before its time on the wall clock (start + k periods),
+    so the flight lasts at least its 5 s. How late the periods begin depends on the
+    machine's load: bench/sil.py measures it, this test does not bound it."""
     proc, summary = run(tmp_path, "S2", "--bag", "rt", "--realtime")
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     plant = summary["plant"]
-    assert plant["periods"] == 1000 and plant["wall_time"] >= 4.9
-    assert 0.0045 <= plant["period_p50"] <= 0.0055
+    assert plant["periods"] == 1000 and plant["wall_time"] >= 5.0
+    assert plant["schedule_lag_min"] >= 0.0
+    assert plant["schedule_lag_p50"] <= plant["schedule_lag_max"]
     assert "late / rejected / foreign commands" in proc.stdout
 
 

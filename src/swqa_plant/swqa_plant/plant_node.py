@@ -137,9 +137,9 @@ class PlantNode(SwqaNode, LoopNode):
             self.finished = True
             write_report(self.settings.report, {"start_gate": verdict.reason})
             return
-        self.arbiter.start(publishers[0], time.monotonic())
-        self.spinning = False
         self.run_wall_start = time.monotonic()
+        self.arbiter.start(publishers[0], self.run_wall_start)
+        self.spinning = False
         self.start_up["graph"] = process_age() - sum(self.start_up.values())
         self.get_logger().info(f"graph complete: starting; commands from {publishers[0].label}")
         self.publish_state()
@@ -234,9 +234,16 @@ class PlantNode(SwqaNode, LoopNode):
                    "start_up": {k: round(v, 3) for k, v in self.start_up.items()}}
         if len(self.tick_walls) > 2:
             periods = np.diff(self.tick_walls)
+            # Period k is due at the start + (k + 1) wall periods (the arbiter's schedule):
+            # how late each began [s]; never early.
+            due = self.run_wall_start + a.wall_period * np.arange(1, len(self.tick_walls) + 1)
+            lag = np.array(self.tick_walls) - due
             summary.update(period_p50=float(np.percentile(periods, 50)),
                            period_p99=float(np.percentile(periods, 99)),
-                           period_max=float(periods.max()))
+                           period_max=float(periods.max()),
+                           schedule_lag_min=float(lag.min()),
+                           schedule_lag_p50=float(np.percentile(lag, 50)),
+                           schedule_lag_max=float(lag.max()))
         if a.foreign_publishers:
             self.exit_code = ExitCode.FOREIGN_COMMANDS
         self.get_logger().info("finished: " + json.dumps(summary))

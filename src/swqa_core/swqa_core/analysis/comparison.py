@@ -20,7 +20,7 @@ from .outcome import JUDGING_HORIZON
 from .transition import transition_metrics
 
 __all__ = ["LAWS", "SCENARIOS", "SENSITIVITY", "fly", "compare", "sensitivity", "blocks",
-           "figures"]
+           "comparison_figure", "figures"]
 
 LAWS = ("lq", "px4", "ardupilot", "trim")
 SCENARIOS = ("S1", "S2", "S2_stall", "S2_gust", "S2_real")
@@ -112,43 +112,50 @@ def blocks(results, sens):
     return {"comparison": table(results), "sensitivity": sensitivity_table(sens)}
 
 
-def figures(results, out):
-    """One PNG per scenario, the laws overlaid: altitude vs X (a dot where level flight was
-    reached), airspeed, angle of attack and thrust vs t, each law labelled with its
-    outcome. Returns the paths written."""
+def comparison_figure(results, name):
+    """The matplotlib Figure of scenario ``name``, the laws of ``results`` overlaid:
+    altitude vs X (a dot where level flight was reached), airspeed, angle of attack and
+    thrust vs t, each law labelled with its outcome."""
     import matplotlib
     matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(2, 2, figsize=(12, 8), dpi=100)
+    for (law, n), (sc, res, m) in results.items():
+        if n != name:
+            continue
+        r = res.record
+        ax = axes[0, 0]
+        if law == "lq":
+            ax.plot(r.ref["X"], -r.ref["Z"], color="0.6", lw=3, alpha=0.6, label="path")
+        label = f"{law}: {m['outcome']}"
+        line, = ax.plot(r.state[:, 0], -r.state[:, 1], label=label)
+        level = m["time_to_level"]
+        if not math.isnan(level):       # where level flight was reached
+            at = int(np.argmin(np.abs(r.t - level)))
+            ax.plot(r.state[at, 0], -r.state[at, 1], "o", color=line.get_color(), ms=5)
+        axes[0, 1].plot(r.t, np.hypot(r.state[:, 2], r.state[:, 3]), label=label)
+        axes[1, 0].plot(r.t, np.degrees(r.alpha), label=label)
+        axes[1, 1].plot(r.t, r.thrust, label=label)
+    titles = (("X [m]", "-Z [m]", "position"), ("t [s]", "V [m/s]", "airspeed"),
+              ("t [s]", "alpha [deg]", "angle of attack"), ("t [s]", "F [N]", "thrust"))
+    for ax, (xl, yl, title) in zip(axes.ravel(), titles):
+        ax.set(xlabel=xl, ylabel=yl, title=f"{name}: {title}")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[1, 0].set_ylim(-45, 60)
+    fig.tight_layout()
+    return fig
+
+
+def figures(results, out):
+    """One PNG per scenario (``comparison_figure``); returns the paths written."""
     import matplotlib.pyplot as plt
     from pathlib import Path
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     written = []
     for name in sorted({n for _, n in results}):
-        fig, axes = plt.subplots(2, 2, figsize=(12, 8), dpi=100)
-        for (law, n), (sc, res, m) in results.items():
-            if n != name:
-                continue
-            r = res.record
-            ax = axes[0, 0]
-            if law == "lq":
-                ax.plot(r.ref["X"], -r.ref["Z"], color="0.6", lw=3, alpha=0.6, label="path")
-            label = f"{law}: {m['outcome']}"
-            line, = ax.plot(r.state[:, 0], -r.state[:, 1], label=label)
-            level = m["time_to_level"]
-            if not math.isnan(level):       # where level flight was reached
-                at = int(np.argmin(np.abs(r.t - level)))
-                ax.plot(r.state[at, 0], -r.state[at, 1], "o", color=line.get_color(), ms=5)
-            axes[0, 1].plot(r.t, np.hypot(r.state[:, 2], r.state[:, 3]), label=label)
-            axes[1, 0].plot(r.t, np.degrees(r.alpha), label=label)
-            axes[1, 1].plot(r.t, r.thrust, label=label)
-        titles = (("X [m]", "-Z [m]", "position"), ("t [s]", "V [m/s]", "airspeed"),
-                  ("t [s]", "alpha [deg]", "angle of attack"), ("t [s]", "F [N]", "thrust"))
-        for ax, (xl, yl, title) in zip(axes.ravel(), titles):
-            ax.set(xlabel=xl, ylabel=yl, title=f"{name}: {title}")
-            ax.grid(True, alpha=0.3)
-            ax.legend(fontsize=7)
-        axes[1, 0].set_ylim(-45, 60)
-        fig.tight_layout()
+        fig = comparison_figure(results, name)
         path = out / f"compare_{name}.png"
         fig.savefig(path)
         plt.close(fig)
