@@ -21,7 +21,7 @@ from pathlib import Path
 
 import yaml
 
-from ..analysis.outcome import OutcomeConfig, TrackingCriterion
+from ..criteria import OutcomeConfig, TrackingCriterion
 from ..control.factory import ControllerConfig
 from ..design.controller_design import DesignConfig, FilterConfig, design_controller
 from ..design.reference import PathConfig, ReferencePath
