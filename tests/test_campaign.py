@@ -21,8 +21,9 @@ from swqa_core.campaign.engine import METRICS
 from swqa_core.campaign.examples import EXAMPLES, blocks, run_examples
 from swqa_core.campaign.report import wilson_interval, write_report
 from swqa_core.campaign.results import CampaignDirectory, campaign_flight_scenario
-from swqa_core.campaign.sampling import draw, plan_flights
-from swqa_core.campaign.spec import Distribution, campaign_from_mapping, load_campaign
+from swqa_core.campaign.sampling import BLOCK, draw, key_words, plan_flights
+from swqa_core.campaign.spec import (MAX_FLIGHTS, MAX_SEED, Distribution, campaign_from_mapping,
+                                     load_campaign)
 from swqa_core.errors import ParameterError
 from swqa_core.sim.simulate import simulate
 
@@ -131,17 +132,19 @@ def test_grid_is_complete_and_sampled_keys_are_drawn_per_cell():
                   "aircraft.mass": {"uniform": [-0.1, 0.1], "relative": True}}, flights=5)
     plan = plan_flights(spec)
     assert spec.cells == 6 and plan.total == 30
-    cells = [(plan.values["wind.gust.start"][k], tuple(plan.values["wind.gust.amplitude"][k]))
+    values = plan.values(range(30))
+    cells = [(values["wind.gust.start"][k], tuple(values["wind.gust.amplitude"][k]))
              for k in range(30)]
     assert sorted(set(cells)) == sorted((s, a) for s in (1.0, 2.0, 3.0)
                                         for a in ((-1.0, 0.5), (-2.0, 1.0)))
     assert all(cells.count(c) == 5 for c in set(cells))           # flights per cell
     assert cells[:5] == [cells[0]] * 5                             # row-major, cell by cell
-    masses = plan.values["aircraft.mass"]
+    masses = values["aircraft.mass"]
     assert len(set(masses)) == 30 and all(1.44 <= m <= 1.76 for m in masses)
-    assert len(set(plan.seeds.tolist())) == 30
+    assert len(set(plan.seeds[range(30)].tolist())) == 30
     again = plan_flights(spec)                                     # the seed says it all
-    assert again.values == plan.values and np.array_equal(again.seeds, plan.seeds)
+    assert again.values(range(30)) == values
+    assert np.array_equal(again.seeds[range(30)], plan.seeds[range(30)])
 
 
 def test_relative_values_and_vector_elements():
@@ -152,6 +155,116 @@ def test_relative_values_and_vector_elements():
         o = plan.overrides(k)
         assert o["sensors.noise"][:4] == (0.0,) * 4 and 0.0 <= o["sensors.noise"][4] <= 0.01
         assert tuple(o["disturbance.amplitude"]) in ((0.75, 0.25), (3.0, 1.0))
+
+
+# -- draws keyed by name, lazy and bounded plans ---------------------------------------
+MASS = {"uniform": [-0.1, 0.1], "relative": True}
+INERTIA = {"normal": {"mean": 0.048, "std": 0.002, "truncate": [0.04, 0.056]}}
+LIFT = {"uniform": [-0.1, 0.1], "relative": True}
+MODEL = {"choice": ["paper", "stall"]}
+
+
+def test_a_keys_draws_do_not_depend_on_the_other_keys_nor_their_order():
+    n = 2 * BLOCK + 5                              # across blocks of the streams
+    first = plan_flights(_spec({"aircraft.mass": MASS, "aircraft.inertia_y": INERTIA,
+                                "aircraft.aero.CL1": LIFT}, flights=n, seed=9))
+    # inertia moved first, C_L1 removed, a choice and a grid key added
+    second = plan_flights(_spec({"aircraft.inertia_y": INERTIA, "aero.model": MODEL,
+                                 "wind.gust.start": {"grid": [1.0, 2.0]},
+                                 "aircraft.mass": MASS}, flights=n, seed=9))
+    flights = range(n)
+    a, b = first.values(flights), second.values(flights)
+    assert list(b) == ["aircraft.inertia_y", "aero.model", "wind.gust.start", "aircraft.mass"]
+    for key in ("aircraft.mass", "aircraft.inertia_y"):
+        assert a[key] == b[key], key               # bit for bit, every flight
+    assert np.array_equal(first.seeds[flights], second.seeds[flights])
+    assert len(set(a["aircraft.mass"])) == n and a["aircraft.mass"] != a["aircraft.aero.CL1"]
+    other = plan_flights(_spec({"aircraft.mass": MASS}, flights=n, seed=10))
+    assert len(set(other.values(flights)["aircraft.mass"]) & set(a["aircraft.mass"])) == 0
+
+
+def test_a_flights_values_do_not_depend_on_what_else_is_planned():
+    plan = plan_flights(_spec({"aircraft.mass": MASS, "aircraft.inertia_y": INERTIA,
+                               "aero.model": MODEL}, flights=3 * BLOCK, seed=4))
+    whole = plan.values(range(3 * BLOCK))
+    for start, stop in ((0, 1), (BLOCK - 3, BLOCK + 2), (2 * BLOCK + 7, 3 * BLOCK)):
+        part = plan.values(range(start, stop))
+        assert part == {key: v[start:stop] for key, v in whole.items()}
+    picked = [3 * BLOCK - 1, 5, BLOCK]
+    assert plan.values(picked) == {key: [v[k] for k in picked] for key, v in whole.items()}
+    assert plan.overrides(BLOCK + 1)["aircraft.mass"] == whole["aircraft.mass"][BLOCK + 1]
+
+
+def test_the_key_stream_is_named_by_the_sha256_of_the_key():
+    # SHA-256("aircraft.mass") begins ba924c4a c9c0e2fb 7e5ff3cd e6618b5d (sha256sum): its
+    # first 16 bytes as four big-endian words; an element key hashes its canonical text.
+    assert key_words("aircraft.mass") == (0xba924c4a, 0xc9c0e2fb, 0x7e5ff3cd, 0xe6618b5d)
+    assert key_words("sensors.noise[ 4]") == key_words("sensors.noise[4]")
+    assert key_words("sensors.noise[4]") != key_words("sensors.noise[5]")
+    spec = _spec({"aircraft.mass": {"uniform": [1.0, 2.0]}}, flights=BLOCK + 1, seed=3)
+    plan = plan_flights(spec)
+    rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(
+        3, spawn_key=(1, *key_words("aircraft.mass"), 1))))       # block 1: flights 1024..
+    assert plan.values([BLOCK])["aircraft.mass"] == [rng.uniform(1.0, 2.0, BLOCK)[0]]
+
+
+def test_flight_seeds_are_distinct_and_computed_per_flight():
+    plan = plan_flights(_spec({"aircraft.mass": MASS}, flights=MAX_FLIGHTS, seed=7))
+    seeds = plan.seeds[range(MAX_FLIGHTS)]
+    assert seeds.dtype == np.int64 and len(np.unique(seeds)) == MAX_FLIGHTS
+    assert plan.seeds[123456] == 7 * 2 ** 32 + 123456 == seeds[123456]
+    assert plan.overrides(5)["simulation.seed"] == 7 * 2 ** 32 + 5
+    top = plan_flights(_spec({"aircraft.mass": MASS}, flights=MAX_FLIGHTS, seed=MAX_SEED))
+    assert top.seeds[MAX_FLIGHTS - 1] < 2 ** 63                    # fits the int64 column
+
+
+def test_a_billion_flights_plan_one_chunk_without_the_others():
+    import dataclasses
+    import tracemalloc
+    spec = _spec({"aircraft.mass": MASS, "aircraft.inertia_y": INERTIA, "aero.model": MODEL,
+                  "wind.gust.start": {"grid": [1.0, 2.0]}}, flights=10, seed=2)
+    big = dataclasses.replace(spec, flights=10 ** 9 // 2)         # beyond the cap: no checks
+    assert big.total == 10 ** 9
+    tracemalloc.start()
+    try:
+        plan = plan_flights(big)
+        chunk = range(10 ** 9 - 500, 10 ** 9)                     # the last chunk of 500
+        values = plan.values(chunk)
+        seeds = plan.seeds[chunk]
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 5e6, f"{peak} bytes to plan one chunk"          # a whole plan: > 8 GB
+    assert values["wind.gust.start"] == [2.0] * 500               # the second cell
+    assert all(1.44 <= m <= 1.76 for m in values["aircraft.mass"])
+    assert seeds[-1] == 2 * 2 ** 32 + 10 ** 9 - 1
+    assert plan.values([10 ** 9 - 1]) == {k: v[-1:] for k, v in values.items()}
+
+
+@pytest.mark.parametrize("fields, vary, message", [
+    ({"flights": MAX_FLIGHTS + 1}, {}, "flights = 1000001: at most 1 000 000 flights per "
+                                       "campaign"),
+    ({"flights": 10 ** 13}, {}, "flights = 10000000000000: at most 1 000 000 flights"),
+    ({"flights": 300000}, {"wind.gust.start": {"grid": [1.0, 2.0, 3.0, 4.0]}},
+     "flights = 300000 per cell x 4 grid cells = 1200000 flights: at most 1 000 000"),
+    ({"flights": "1e13"}, {}, "flights = '1e13': must be an integer >= 1"),
+    ({"flights": 200000, "chunk": 1}, {}, "chunk = 1: 200000 flights would make 200000 "
+                                          "chunks, at most 100000 .*at least 2 flights"),
+    ({"seed": MAX_SEED + 1}, {}, r"seed = 2147483648: must be an integer in 0..2147483647"),
+])
+def test_the_flights_cap_and_bounds_are_named(fields, vary, message):
+    with pytest.raises(ParameterError, match=message):
+        _spec({"aircraft.mass": MASS, **vary}, **fields)
+
+
+def test_the_cap_itself_is_accepted_and_chunk_overrides_are_checked():
+    spec = _spec({"aircraft.mass": MASS}, flights=MAX_FLIGHTS)
+    assert spec.total == MAX_FLIGHTS and spec.with_chunk(10).chunk == 10
+    with pytest.raises(ParameterError, match="--chunk = 9: 1000000 flights would make "
+                                             "111112 chunks"):
+        spec.with_chunk(9)
+    with pytest.raises(ParameterError, match="--chunk = 0: must be an integer >= 1"):
+        spec.with_chunk(0)
 
 
 # -- the examples: the engine against single runs, the docs ---------------------------
@@ -185,7 +298,7 @@ def test_campaign_flight_scenario_is_the_flight(examples):
     directory = examples["S2_mass_inertia_lift"][0]
     _, base, plan = CampaignDirectory(directory).open()
     sc = campaign_flight_scenario(directory, 7)
-    assert sc.aircraft.mass == plan.values["aircraft.mass"][7]
+    assert sc.aircraft.mass == plan.values([7])["aircraft.mass"][0]
     assert sc.design.aircraft == base.design.aircraft       # the design model stays the base's
     with pytest.raises(ParameterError, match="flights 0..199"):
         campaign_flight_scenario(directory, 200)
@@ -274,11 +387,12 @@ def test_a_killed_campaign_resumes_from_its_finished_chunks(small, tmp_path):
     proc.wait(timeout=30)
     done = CampaignDirectory(target).done()
     assert 3 <= len(done) < 20 and not (target / "flights.parquet").exists()
-    before = {i: (chunks / f"{i:05d}.parquet").stat().st_mtime_ns for i in done}
+    before = {f: f.stat().st_mtime_ns for f in chunks.glob("*.parquet")}
+    assert len(before) == len(done)
     again = _cli(str(path), "--out", str(target), "--chunk", "2", "--no-report", "--quiet")
     _, err = again.communicate(timeout=240)
     assert again.returncode == 0, err
-    assert all((chunks / f"{i:05d}.parquet").stat().st_mtime_ns == t for i, t in before.items())
+    assert all(f.stat().st_mtime_ns == t for f, t in before.items())
     rows = _rows(CampaignDirectory(target).table())
     assert rows["flight"] == list(range(40))                  # each flight once
     assert rows == whole                                      # nothing lost, nothing changed
@@ -292,3 +406,91 @@ def test_another_campaign_in_the_same_directory_is_refused(small, tmp_path):
     other = campaign_from_mapping({**SMALL, "seed": 6})
     with pytest.raises(ParameterError, match="holds another campaign"):
         run_campaign(other, tmp_path / "d", progress=False)
+
+
+# -- the result directory: rechunking, other versions, the old draws -------------------
+def test_a_rerun_with_another_chunk_size_flies_only_the_missing_flights(small, tmp_path):
+    path, whole = small
+    from swqa_core.campaign.parallel import run_campaign
+    spec = load_campaign(path)
+    target = CampaignDirectory(tmp_path / "rechunked")
+    run_campaign(spec.with_chunk(7), target.path, progress=False)
+    assert target.done() == [(0, 7), (7, 14), (14, 21), (21, 28), (28, 35), (35, 40)]
+    for stem in ("0000000007-0000000014", "0000000035-0000000040"):
+        for suffix in (".parquet", ".npz"):
+            (target.chunks / (stem + suffix)).unlink()
+    assert target.todo(40, 3) == [(7, 9), (9, 12), (12, 14), (35, 36), (36, 39), (39, 40)]
+    kept = {f: f.stat().st_mtime_ns for f in target.chunks.glob("*.parquet")}
+    run_campaign(spec.with_chunk(3), target.path, progress=False)
+    assert all(f.stat().st_mtime_ns == t for f, t in kept.items())
+    assert len(target.done()) == 4 + 6
+    assert _rows(target.table()) == whole
+    import pyarrow.parquet as pq
+    assert _rows(pq.read_table(target.path / "flights.parquet")) == whole
+
+
+def test_a_directory_of_another_version_is_refused_naming_both(small, tmp_path):
+    path, _ = small
+    spec = load_campaign(path)
+    target = CampaignDirectory(tmp_path / "other")
+    target.create(spec, spec.base_scenario())
+    stored = yaml.safe_load((target.path / "campaign.yaml").read_text())
+    (target.path / "campaign.yaml").write_text(yaml.safe_dump(
+        {**stored, "version": "0.1.0+git.0000000"}, sort_keys=False))
+    with pytest.raises(ParameterError, match=r"flown by swqa_sil 0\.1\.0\+git\.0000000; this "
+                                             r"is 0\.1\.0.*give another directory"):
+        target.create(spec, spec.base_scenario())
+
+
+# The old draws (by position in the file) of this campaign, as version 4469c42 of this
+# code computed them: flights 7 and 79 (the second grid cell).
+OLD = {"name": "old", "base": "S2", "overrides": {"simulation.duration": 1.0},
+       "flights": 40, "seed": 5,
+       "vary": {"aircraft.mass": MASS, "aircraft.inertia_y": INERTIA, "aero.model": MODEL,
+                "wind.gust.start": {"grid": [1.0, 2.0]},
+                "sensors.noise[4]": {"normal": {"mean": 0.005, "std": 0.001,
+                                                "truncate": [0.0, 1.0]}},
+                "disturbance.amplitude": {"uniform": [-0.5, 0.5], "relative": True}}}
+OLD_FLIGHTS = {
+    7: {"simulation.seed": 1995653370, "aircraft.mass": 1.6293430460070057,
+        "aircraft.inertia_y": 0.04582097576955912, "aero.model": "stall",
+        "wind.gust.start": 1.0, "sensors.noise[4]": 0.007399084166592598,
+        "disturbance.amplitude": (1.7328036156540199, 0.5776012052180066)},
+    79: {"simulation.seed": 2676691260, "aircraft.mass": 1.693057352953799,
+         "aircraft.inertia_y": 0.04828582196339624, "aero.model": "stall",
+         "wind.gust.start": 2.0, "sensors.noise[4]": 0.004622183455510639,
+         "disturbance.amplitude": (0.964957481741747, 0.32165249391391565)}}
+
+
+def test_a_directory_of_the_old_draws_is_read_as_flown_and_not_resumed(tmp_path):
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+    from swqa_core.campaign.parallel import run_campaign
+    spec = campaign_from_mapping(OLD)
+    target = CampaignDirectory(tmp_path / "old")
+    text = yaml.safe_load(target.describe(spec, spec.base_scenario()))
+    text.pop("format")                                   # what that version wrote
+    text.update(version="0.1.0+git.4469c42", chunk=40)
+    target.chunks.mkdir(parents=True)
+    (target.path / "campaign.yaml").write_text(yaml.safe_dump(text, sort_keys=False))
+    for i in range(2):                                   # its chunks: NNNNN, 40 flights each
+        pq.write_table(pa.table({"flight": list(range(40 * i, 40 * i + 40))}),
+                       target.chunks / f"{i:05d}.parquet")
+    assert target.done() == [(0, 40), (40, 80)]
+    assert target.table()["flight"].to_pylist() == list(range(80))
+    for k, expect in OLD_FLIGHTS.items():
+        sc = campaign_flight_scenario(target.path, k)
+        flat = sc.flat()
+        assert sc.simulation.seed == expect["simulation.seed"]
+        for key in ("aircraft.mass", "aero.model", "wind.gust.start", "disturbance.amplitude"):
+            assert flat[key] == expect[key], (k, key)            # uniform, choice: exact
+        # the truncated normals pass through scipy's inverse CDF: to its rounding
+        assert flat["aircraft.inertia_y"] == pytest.approx(expect["aircraft.inertia_y"],
+                                                           rel=1e-13)
+        assert flat["sensors.noise"][4] == pytest.approx(expect["sensors.noise[4]"], rel=1e-13)
+    new = plan_flights(spec).overrides(7)
+    assert new["aircraft.mass"] != OLD_FLIGHTS[7]["aircraft.mass"]   # the draws did change
+    with pytest.raises(ParameterError, match=r"flown by swqa_sil 0\.1\.0\+git\.4469c42 \(format "
+                                             r"1: draws by the keys' positions in the file\); "
+                                             r"this version \(.*\) draws each key by its name"):
+        run_campaign(spec, target.path, progress=False)

@@ -3,30 +3,78 @@ processes, or on an existing Dask scheduler; resumable.
 
 A chunk is a range of flight indices. ``run_chunk`` (what a worker runs) rebuilds the
 flights from the text of campaign.yaml alone (the spec, the resolved base: every flight's
-values and seed follow from them, sampling.py), flies them (engine.fly_flights) and
-returns the chunk's table and series; the driver writes each to the result directory as
-it arrives. A chunk's flights are the same whoever flies it and whatever else is in its
-chunk, so the table does not depend on the number of workers, nor on the chunking.
-Chunks already on disk are not flown again: a campaign killed half-way continues from
-its finished chunks when started again.
+values and seed follow from them, sampling.py, and only the chunk's are computed), flies
+them (engine.fly_flights) and returns the chunk's table and series; the driver writes
+each to the result directory as it arrives. A chunk's flights are the same whoever flies
+it and whatever else is in its chunk, so the table does not depend on the number of
+workers, nor on the chunking. Chunks already on disk are not flown again: a campaign
+stopped half-way continues from its finished chunks when started again (with any chunk
+size).
+
+On Dask, the driver holds at most ``2 x threads`` chunks in flight (at least 4), and
+fails with a CampaignError (one line: what happened, and that a rerun resumes) rather
+than hang or print a traceback:
+
+    the scheduler cannot be reached         within ``timeout`` (--dask-timeout)
+    the scheduler has no worker             within ``timeout``
+    a worker cannot import this package,    checked on every worker before anything is
+    or runs another version of it           submitted (``worker_version``)
+    a chunk's workers keep dying            KilledWorker (after the scheduler's
+                                            distributed.scheduler.allowed-failures)
+    no workers left                         for ``timeout``
+    the scheduler is lost                   the client's futures are cancelled
+Ctrl-C (KeyboardInterrupt) gives CampaignStopped: "stopped after K of N chunks".
 """
 
+import collections
+import contextlib
 import functools
 import hashlib
+import signal
 import sys
+import threading
 import time
 
 import yaml
 
+from ..errors import ParameterError, SwqaError
 from ..scenario import load_scenario
+from ..version import project_version
 from .engine import DesignCache, fly_flights, series_grid
 from .results import CampaignDirectory, chunk_table
 from .sampling import plan_flights
 from .spec import campaign_from_mapping
 
-__all__ = ["run_chunk", "run_campaign", "Progress"]
+__all__ = ["run_chunk", "run_campaign", "Progress", "CampaignError", "CampaignStopped",
+           "worker_version", "DASK_TIMEOUT"]
 
+DASK_TIMEOUT = 10.0         # [s] default of --dask-timeout
+_POLL = 0.5                 # [s] how often the driver looks at the scheduler while waiting
 _CACHE = DesignCache()      # a worker's designs, across its chunks
+# What each Dask worker evaluates before chunks are submitted: this package's version.
+# An expression for builtins.eval, so that a worker without the package can run it (a
+# function of this package would not even unpickle there) and say so.
+_PROBE = ("__import__('swqa_core.campaign.parallel', fromlist=['worker_version'])"
+          ".worker_version()")
+
+
+class CampaignError(SwqaError):
+    """A campaign that could not finish (a Dask fault); the message is one line: what
+    happened, and how to go on."""
+
+
+class CampaignStopped(CampaignError):
+    """A campaign stopped by Ctrl-C: ``done`` of ``chunks`` chunks are on disk."""
+
+    def __init__(self, done, chunks):
+        super().__init__(f"stopped after {done} of {chunks} chunks; run the same command "
+                         f"again to resume")
+        self.done, self.chunks = done, chunks
+
+
+def worker_version():
+    """This package's version (version.project_version), as a Dask worker reports it."""
+    return project_version()
 
 
 @functools.lru_cache(maxsize=4)
@@ -41,14 +89,15 @@ def run_chunk(text, start, stop):
     """(table, series) of flights [start, stop) of the campaign whose campaign.yaml is
     ``text`` (results.chunk_table, engine.FlightOutcome.series)."""
     base, plan = _campaign(hashlib.sha256(text.encode()).hexdigest(), text)
+    flights = range(start, stop)
     scenarios = []
-    for k in range(start, stop):
+    for k, overrides in zip(flights, plan.overrides_of(flights)):
         try:
-            scenarios.append(base.with_values(plan.overrides(k), source=f"flight {k}"))
+            scenarios.append(base.with_values(overrides, source=f"flight {k}"))
         except ValueError as exc:
             scenarios.append(exc)
     outcome = fly_flights(scenarios, _CACHE, series_grid(base))
-    return chunk_table(plan, range(start, stop), outcome), outcome.series
+    return chunk_table(plan, flights, outcome), outcome.series
 
 
 class Progress:
@@ -63,13 +112,14 @@ class Progress:
             self.bar = tqdm(total=total, initial=done, unit="flight", file=stream,
                             desc=label, dynamic_ncols=True)
 
-    def advance(self, flights, chunk, chunks):
+    def advance(self, flights, done, chunks):
+        """``flights`` more flown; ``done`` of ``chunks`` chunks on disk now."""
         self.count += flights
         if self.bar is not None:
             self.bar.update(flights)
             return
         elapsed = time.perf_counter() - self.started
-        print(f"{self.label}: chunk {chunk + 1}/{chunks} done, {self.count}/{self.total} "
+        print(f"{self.label}: chunk {done}/{chunks} done, {self.count}/{self.total} "
               f"flights ({elapsed:.1f} s)", file=self.stream, flush=True)
 
     def close(self):
@@ -77,35 +127,68 @@ class Progress:
             self.bar.close()
 
 
-def run_campaign(spec, directory, workers=0, address=None, progress=True):
-    """Fly every chunk of CampaignSpec ``spec`` not yet in ``directory`` (a path), then
-    write flights.parquet and flights.csv; returns the CampaignDirectory.
+class _Tally:
+    """Chunks on disk of all, for the messages."""
 
-    workers : 0 runs in this process; N > 0 starts a Dask LocalCluster of N worker
-        processes (one thread each, on 127.0.0.1, no dashboard), closed on return.
-    address : a Dask scheduler address (tcp://host:port): submit there instead.
+    def __init__(self, done, chunks):
+        self.done, self.chunks = done, chunks
+
+    def resume(self):
+        return (f"{self.done} of {self.chunks} chunks are on disk: run the same command "
+                f"again to resume")
+
+
+def run_campaign(spec, directory, workers=0, address=None, progress=True,
+                 timeout=DASK_TIMEOUT):
+    """Fly every flight of CampaignSpec ``spec`` not yet in ``directory`` (a path), in
+    chunks of ``spec.chunk``, then write flights.parquet and flights.csv; returns the
+    CampaignDirectory.
+
+    Parameters
+    ----------
+    workers : int
+        0 runs in this process; N > 0 starts a Dask LocalCluster of N worker processes
+        (one thread each, on 127.0.0.1, no dashboard), closed on return.
+    address : str or None
+        A Dask scheduler address (tcp://host:port): submit there instead.
+    progress : bool
+        Print the progress on stderr (module Progress).
+    timeout : float, s
+        How long to wait for a Dask scheduler to answer, for a worker to appear, and
+        without any worker, before failing (CampaignError).
+
+    Raises
+    ------
+    ParameterError
+        The directory cannot hold this campaign (results.CampaignDirectory.create).
+    CampaignError
+        A Dask fault (module docstring); CampaignStopped on KeyboardInterrupt.
     """
     out = CampaignDirectory(directory)
     out.create(spec, spec.base_scenario())
     text = (out.path / "campaign.yaml").read_text()
-    ranges = out.ranges(spec.total, spec.chunk)
-    todo = [i for i in range(len(ranges)) if i not in out.done()]
-    bar = Progress(spec.total, sum(ranges[i][1] - ranges[i][0] for i in range(len(ranges))
-                                   if i not in todo), stream=sys.stderr) if progress else None
+    done = out.done()
+    todo = out.todo(spec.total, spec.chunk)
+    tally = _Tally(len(done), len(done) + len(todo))
+    bar = Progress(spec.total, sum(b - a for a, b in done), stream=sys.stderr) \
+        if progress else None
 
-    def store(i, result):
-        out.write_chunk(i, *result)
+    def store(flights, result):
+        out.write_chunk(flights, *result)
+        tally.done += 1
         if bar is not None:
-            bar.advance(ranges[i][1] - ranges[i][0], i, len(ranges))
+            bar.advance(flights[1] - flights[0], tally.done, tally.chunks)
 
     try:
         if not todo:
             pass
         elif address is None and not workers:
-            for i in todo:
-                store(i, run_chunk(text, *ranges[i]))
+            for flights in todo:
+                store(flights, run_chunk(text, *flights))
         else:
-            _run_dask(text, ranges, todo, store, workers, address)
+            _run_dask(text, todo, store, workers, address, timeout, tally)
+    except KeyboardInterrupt:
+        raise CampaignStopped(tally.done, tally.chunks) from None
     finally:
         if bar is not None:
             bar.close()
@@ -113,24 +196,175 @@ def run_campaign(spec, directory, workers=0, address=None, progress=True):
     return out
 
 
-def _run_dask(text, ranges, todo, store, workers, address):
+def _run_dask(text, todo, store, workers, address, timeout, tally):
+    with _quiet_dask():
+        _run_dask_quietly(text, todo, store, workers, address, timeout, tally)
+
+
+@contextlib.contextmanager
+def _quiet_dask():
+    """Dask's own log records (a lost connection, a dying worker: tracebacks) below
+    CRITICAL are dropped meanwhile: the driver says what happened in one line."""
     import logging
 
-    from dask.distributed import Client, LocalCluster, as_completed
+    import distributed  # noqa: F401  (configures its loggers)
+
+    loggers = [logging.getLogger(name) for name in list(logging.root.manager.loggerDict)
+               if name == "distributed" or name.startswith("distributed.")]
+    loggers.append(logging.getLogger("distributed"))
+    levels = [logger.level for logger in loggers]
+    for logger in loggers:
+        logger.setLevel(logging.CRITICAL)
+    try:
+        yield
+    finally:
+        for logger, level in zip(loggers, levels):
+            logger.setLevel(level)
+
+
+def _run_dask_quietly(text, todo, store, workers, address, timeout, tally):
+    import logging
+
+    from dask.distributed import Client, LocalCluster
+    from distributed.comm.addressing import get_address_host_port
 
     if address is not None:
-        with Client(address) as client:
-            _submit(client, text, ranges, todo, store, as_completed)
+        where = f"the Dask scheduler at {address}"
+        try:
+            get_address_host_port(address)
+        except ValueError as exc:
+            raise ParameterError(f"--dask {address}: not a scheduler address such as "
+                                 f"tcp://host:8786 ({_line(exc)})") from None
+        try:
+            client = Client(address, timeout=timeout)
+        except OSError:
+            raise CampaignError(f"cannot reach {where} within {timeout:g} s "
+                                f"(--dask-timeout)") from None
+        with client:
+            _check_workers(client, where, timeout)
+            _submit(client, text, todo, store, where, timeout, tally)
         return
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                      host="127.0.0.1", dashboard_address=None,
-                      silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
-        _submit(client, text, ranges, todo, store, as_completed)
+    where = f"the LocalCluster of {workers} workers"
+    # The workers ignore SIGINT: a Ctrl-C at the terminal reaches the whole process
+    # group, and only the driver is to answer it (and close them). They are spawned with
+    # SIGINT ignored (kept through exec, and Python then leaves it so), and a worker the
+    # nanny restarts later ignores it from its preload (dask_setup).
+    with _sigint_ignored():
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               host="127.0.0.1", dashboard_address=None,
+                               scheduler_kwargs={"dashboard": False,
+                                                 "dashboard_address": "127.0.0.1:0"},
+                               preload=[__name__], silence_logs=logging.ERROR)
+    with cluster, Client(cluster) as client:
+        _check_workers(client, where, timeout)
+        _submit(client, text, todo, store, where, timeout, tally)
 
 
-def _submit(client, text, ranges, todo, store, as_completed):
-    futures = {client.submit(run_chunk, text, *ranges[i], key=f"swqa-chunk-{i}-"
-                             f"{hashlib.sha256(text.encode()).hexdigest()[:12]}",
-                             pure=False): i for i in todo}
-    for future in as_completed(futures):
-        store(futures[future], future.result())
+def dask_setup(worker):
+    """Preload of the LocalCluster's workers (``_run_dask``): ignore SIGINT."""
+    try:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except ValueError:          # not the main thread: the spawn's disposition stays
+        pass
+
+
+@contextlib.contextmanager
+def _sigint_ignored():
+    """SIGINT ignored in this process meanwhile (when called from the main thread)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _check_workers(client, where, timeout):
+    """Wait up to ``timeout`` for a worker, then ask every worker for its version of this
+    package (``_PROBE``); CampaignError unless each has this one."""
+    try:
+        client.wait_for_workers(1, timeout=timeout)
+    except TimeoutError:
+        raise CampaignError(f"{where} has no workers (waited {timeout:g} s, "
+                            f"--dask-timeout): start some, then run the command "
+                            f"again") from None
+    mine = project_version()
+    answers = client.run(eval, _PROBE, on_error="return")
+    bad = []
+    for worker, answer in sorted(answers.items()):
+        if isinstance(answer, BaseException):
+            bad.append(f"Dask worker {worker} cannot import swqa_core "
+                       f"({type(answer).__name__}: {_line(answer)})")
+        elif answer != mine:
+            bad.append(f"Dask worker {worker} runs swqa_core {answer}")
+    if bad:
+        more = f" (and {len(bad) - 1} more)" if len(bad) > 1 else ""
+        raise CampaignError(f"{bad[0]}{more}; this driver runs {mine}: every worker needs "
+                            f"this package at this version (nothing was submitted)")
+
+
+def _submit(client, text, todo, store, where, timeout, tally):
+    """Submit the chunks ``todo`` a window at a time and store each as it completes;
+    CampaignError on a fault (module docstring)."""
+    from distributed import KilledWorker, wait
+    from distributed.client import FuturesCancelledError
+
+    tag = hashlib.sha256(text.encode()).hexdigest()[:12]
+    queue = collections.deque(todo)
+    pending = {}
+    lonely = None           # time.monotonic() since which the scheduler has no worker
+    while queue or pending:
+        window = max(4, 2 * sum(_threads(client, where, tally).values()))
+        while queue and len(pending) < window:
+            start, stop = queue.popleft()
+            future = client.submit(run_chunk, text, start, stop,
+                                   key=f"swqa-chunk-{start}-{stop}-{tag}", pure=False)
+            pending[future] = (start, stop)
+        try:
+            finished, _ = wait(list(pending), timeout=_POLL, return_when="FIRST_COMPLETED")
+        except TimeoutError:
+            finished = ()
+        except FuturesCancelledError:
+            raise CampaignError(f"lost {where} (the chunks in flight were cancelled); "
+                                f"{tally.resume()}") from None
+        for future in finished:
+            start, stop = pending.pop(future)
+            if future.status == "error":
+                exc = future.exception()
+                if isinstance(exc, KilledWorker):
+                    deaths = exc.allowed_failures + 1
+                    raise CampaignError(
+                        f"the Dask workers flying flights {start}..{stop - 1} died "
+                        f"{deaths} time{'s' if deaths > 1 else ''} (KilledWorker; the last "
+                        f"was {exc.last_worker.address}); {tally.resume()}") from None
+                raise CampaignError(f"flights {start}..{stop - 1} failed on a Dask worker: "
+                                    f"{type(exc).__name__}: {_line(exc)}; "
+                                    f"{tally.resume()}") from None
+            store((start, stop), future.result())
+            future.release()
+        if finished:
+            continue
+        if _threads(client, where, tally):
+            lonely = None
+        elif lonely is None:
+            lonely = time.monotonic()
+        elif time.monotonic() - lonely > timeout:
+            raise CampaignError(f"no Dask workers left on {where} for {timeout:g} s "
+                                f"(--dask-timeout); {tally.resume()} (with workers)")
+
+
+def _threads(client, where, tally):
+    """{worker: threads} of the scheduler now; CampaignError when it cannot answer."""
+    try:
+        return client.nthreads()
+    except (OSError, TimeoutError) as exc:
+        raise CampaignError(f"lost {where} ({type(exc).__name__}: {_line(exc)}); "
+                            f"{tally.resume()}") from None
+
+
+def _line(exc):
+    """The first line of an exception's message (or its type's name)."""
+    text = str(exc).strip()
+    return text.splitlines()[0] if text else type(exc).__name__

@@ -23,8 +23,9 @@ element. Integer keys take choice and grid, booleans and strings choice and grid
 
 Every value is checked against the key's declaration (schema.param) when the file is
 read: an unknown key, a value or a bound outside the key's range, a normal that can
-leave it, a distribution the key's type cannot take, flights <= 0: ``ParameterError``
-naming the file and the key. Checks between keys (thrust_min < thrust_max) are the
+leave it, a distribution the key's type cannot take, flights <= 0 or more than
+MAX_FLIGHTS in all, more than MAX_CHUNKS chunks: ``ParameterError`` naming the file and
+the key. Checks between keys (thrust_min < thrust_max) are the
 scenario's, flight by flight (a flight that fails one is recorded with its reason).
 """
 
@@ -39,9 +40,20 @@ from ..scenario.config_paths import resolve_config_path
 from ..scenario.loader import load_scenario, scenario_keys
 
 __all__ = ["Distribution", "CampaignSpec", "load_campaign", "campaign_from_mapping",
-           "DISTRIBUTIONS", "resolve_campaign_path"]
+           "DISTRIBUTIONS", "resolve_campaign_path", "MAX_FLIGHTS", "MAX_CHUNKS", "MAX_SEED"]
 
 DISTRIBUTIONS = ("uniform", "normal", "choice", "grid")
+# At most this many flights per campaign (grid cells x flights). The driver holds one
+# chunk at a time, but the report (and its summary) holds every row at once: measured
+# 5.2-5.4 kB per flight of 5 s (the table as Python objects and arrays, the two series
+# every 0.02 s), so 10^6 flights need about 5.5 GB, a quarter of a 24 GB machine
+# (docs/campaigns.md).
+MAX_FLIGHTS = 1_000_000
+# At most this many chunks (a pair of files each in DIR/chunks, a future each).
+MAX_CHUNKS = 100_000
+# The campaign seed's upper bound: flight k's simulation.seed is seed 2^32 + k (sampling),
+# which must fit the result table's int64 column.
+MAX_SEED = 2 ** 31 - 1
 _FIELDS = ("name", "description", "base", "overrides", "flights", "seed", "chunk", "vary")
 _SEED_KEY = "simulation.seed"
 
@@ -88,6 +100,12 @@ class CampaignSpec:
     overrides: dict = field(default_factory=dict)
     chunk: int = 500
     source: str = "mapping"
+
+    def with_chunk(self, chunk, where="--chunk"):
+        """This spec with ``chunk`` flights per chunk (checked as the file's is)."""
+        chunk = _integer(chunk, where, low=1)
+        _check_chunks(self.total, chunk, where)
+        return CampaignSpec(**{**self.__dict__, "chunk": chunk})
 
     def base_scenario(self):
         """The resolved base scenario (the base and the overrides)."""
@@ -161,7 +179,8 @@ def campaign_from_mapping(mapping, source="mapping", base=None):
         if required not in mapping:
             raise ParameterError(f"{where}: missing field {required}")
     flights = _integer(mapping["flights"], f"{where}: flights", low=1)
-    seed = _integer(mapping.get("seed", 0), f"{where}: seed", low=0)
+    _check_total(flights, flights, 1, where)
+    seed = _integer(mapping.get("seed", 0), f"{where}: seed", low=0, high=MAX_SEED)
     chunk = _integer(mapping.get("chunk", 500), f"{where}: chunk", low=1)
     overrides = mapping.get("overrides") or {}
     if not isinstance(overrides, dict):
@@ -186,12 +205,36 @@ def campaign_from_mapping(mapping, source="mapping", base=None):
         if "[" in d.key and d.key.split("[")[0] in whole:
             raise ParameterError(f"{where}: vary.{d.key}: {d.key.split('[')[0]} is varied "
                                  f"as a whole too")
-    return CampaignSpec(**{**spec.__dict__, "vary": tuple(out)})
+    spec = CampaignSpec(**{**spec.__dict__, "vary": tuple(out)})
+    _check_total(spec.total, flights, spec.cells, where)
+    _check_chunks(spec.total, chunk, f"{where}: chunk")
+    return spec
 
 
-def _integer(value, where, low):
-    if isinstance(value, bool) or not isinstance(value, int) or value < low:
-        raise ParameterError(f"{where} = {value!r}: must be an integer >= {low}")
+def _check_total(total, flights, cells, where):
+    if total > MAX_FLIGHTS:
+        what = f"flights = {flights}" if cells == 1 else \
+            f"flights = {flights} per cell x {cells} grid cells = {total} flights"
+        cap = f"{MAX_FLIGHTS:_}".replace("_", " ")
+        raise ParameterError(
+            f"{where}: {what}: at most {cap} flights per campaign (the report holds every "
+            f"row at once, about 5.5 kB each); split it into campaigns of other seeds")
+
+
+def _check_chunks(total, chunk, where):
+    chunks = -(-total // chunk)
+    if chunks > MAX_CHUNKS:
+        raise ParameterError(
+            f"{where} = {chunk}: {total} flights would make {chunks} chunks, at most "
+            f"{MAX_CHUNKS} (two files each): give at least {-(-total // MAX_CHUNKS)} "
+            f"flights per chunk")
+
+
+def _integer(value, where, low, high=None):
+    if isinstance(value, bool) or not isinstance(value, int) or value < low or (
+            high is not None and value > high):
+        bound = f">= {low}" if high is None else f"in {low}..{high}"
+        raise ParameterError(f"{where} = {value!r}: must be an integer {bound}")
     return value
 
 
