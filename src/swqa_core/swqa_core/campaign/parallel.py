@@ -187,8 +187,8 @@ def run_campaign(spec, directory, workers=0, address=None, progress=True,
                 store(flights, run_chunk(text, *flights))
         else:
             _run_dask(text, todo, store, workers, address, timeout, tally)
-    except KeyboardInterrupt:
-        raise CampaignStopped(tally.done, tally.chunks) from None
+    except KeyboardInterrupt:           # counted on disk: it may come in a chunk's writing
+        raise CampaignStopped(len(out.done()), tally.chunks) from None
     finally:
         if bar is not None:
             bar.close()
@@ -254,7 +254,7 @@ def _run_dask_quietly(text, todo, store, workers, address, timeout, tally):
                                host="127.0.0.1", dashboard_address=None,
                                scheduler_kwargs={"dashboard": False,
                                                  "dashboard_address": "127.0.0.1:0"},
-                               preload=[__name__], silence_logs=logging.ERROR)
+                               preload=[__name__], silence_logs=logging.CRITICAL)
     with cluster, Client(cluster) as client:
         _check_workers(client, where, timeout)
         _submit(client, text, todo, store, where, timeout, tally)

@@ -13,11 +13,12 @@ b BLOCK .. (b + 1) BLOCK - 1 are the first BLOCK draws of
 
     Generator(PCG64(SeedSequence(seed, spawn_key=(1, h_1, h_2, h_3, h_4, b))))
 
-Flight k's ``simulation.seed`` (its turbulence and sensor noise) is seed 2^32 + k:
+Flight k's ``simulation.seed`` (its turbulence and sensor noise) is seed * 2^32 + k:
 distinct for every flight of every campaign seed (seed < 2^31, fewer than 2^32 flights).
 So a flight's values do not depend on how the flights are chunked, on the number of
 workers, on the other keys of the file nor on their order: adding, removing or moving a
-key leaves every other key's values as they were. Any flight costs O(1): one block per
+key leaves every other key's values of each flight as they were (a grid key added moves
+flight k to another cell, not the other keys' values of flight k). Any flight costs O(1): one block per
 key (cached), the seed by arithmetic; nothing is built for the whole campaign.
 
     uniform [lo, hi]       lo + (hi - lo) U,  U ~ U[0, 1)
@@ -58,7 +59,7 @@ def key_words(key):
 
 
 def flight_seed(seed, k):
-    """``simulation.seed`` of flight ``k`` of a campaign of seed ``seed``: seed 2^32 + k."""
+    """``simulation.seed`` of flight ``k`` of a campaign of seed ``seed``: seed * 2^32 + k."""
     return int(seed) * _SEED_STRIDE + int(k)
 
 

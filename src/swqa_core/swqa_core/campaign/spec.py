@@ -51,7 +51,7 @@ DISTRIBUTIONS = ("uniform", "normal", "choice", "grid")
 MAX_FLIGHTS = 1_000_000
 # At most this many chunks (a pair of files each in DIR/chunks, a future each).
 MAX_CHUNKS = 100_000
-# The campaign seed's upper bound: flight k's simulation.seed is seed 2^32 + k (sampling),
+# The campaign seed's upper bound: flight k's simulation.seed is seed * 2^32 + k (sampling),
 # which must fit the result table's int64 column.
 MAX_SEED = 2 ** 31 - 1
 _FIELDS = ("name", "description", "base", "overrides", "flights", "seed", "chunk", "vary")
