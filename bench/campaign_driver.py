@@ -1,9 +1,11 @@
 """The campaign driver's memory and the planning cost, at a million flights.
 
     python bench/campaign_driver.py [--flights 1000000] [--chunk 500] [--fly 8]
-                                    [--workers 0] [--report] [--whole DURATION]
+                                    [--duration 10] [--workers 0] [--report]
+                                    [--whole DURATION]
 
-A campaign of S2_mass_inertia_lift's keys with ``flights`` flights (S2, 5 s each):
+A campaign of S2_mass_inertia_lift's keys with ``flights`` flights (S2, ``duration`` s
+each, 10 s as the shipped campaigns):
 
 1. planning: the seeds and values of every flight, chunk by chunk as the workers compute
    them (sampling.FlightPlan), against the per-flight SeedSequence of the old draws;
@@ -48,9 +50,9 @@ VARY = {"aircraft.mass": {"uniform": [-0.1, 0.1], "relative": True},
         "aircraft.aero.CL1": {"uniform": [-0.1, 0.1], "relative": True}}
 
 
-def mapping(flights, chunk):
+def mapping(flights, chunk, duration):
     return {"name": "bench_driver", "base": "S2", "flights": flights, "seed": 11,
-            "chunk": chunk, "vary": VARY}
+            "chunk": chunk, "overrides": {"simulation.duration": duration}, "vary": VARY}
 
 
 def load():
@@ -163,8 +165,7 @@ def whole(flights, chunk, duration, workers):
     scratch = Path(tempfile.mkdtemp(prefix="swqa_driver_"))
     try:
         path = scratch / "whole.yaml"
-        path.write_text(yaml.safe_dump({**mapping(flights, chunk), "overrides": {
-            "simulation.duration": duration}}, sort_keys=False))
+        path.write_text(yaml.safe_dump(mapping(flights, chunk, duration), sort_keys=False))
         target = scratch / "whole"
         proc = subprocess.Popen([sys.executable, __file__, "--child", "whole", str(path),
                                  str(workers), str(target)],
@@ -219,6 +220,7 @@ def main():
     parser.add_argument("--flights", type=int, default=1_000_000)
     parser.add_argument("--chunk", type=int, default=500)
     parser.add_argument("--fly", type=int, default=8)
+    parser.add_argument("--duration", type=float, default=10.0)
     parser.add_argument("--workers", type=int, default=0)
     parser.add_argument("--report", action="store_true")
     parser.add_argument("--whole", type=float, metavar="DURATION")
@@ -237,12 +239,13 @@ def main():
         whole(args.flights, args.chunk, args.whole, args.workers)
         return
     print(f"# {os.cpu_count()} cores, {load()}")
-    spec = campaign_from_mapping(mapping(args.flights, args.chunk))
+    spec = campaign_from_mapping(mapping(args.flights, args.chunk, args.duration))
     planning(spec, args.chunk)
     scratch = Path(tempfile.mkdtemp(prefix="swqa_driver_"))
     try:
         path = scratch / "bench_driver.yaml"
-        path.write_text(yaml.safe_dump(mapping(args.flights, args.chunk), sort_keys=False))
+        path.write_text(yaml.safe_dump(mapping(args.flights, args.chunk, args.duration),
+                                       sort_keys=False))
         flying(path, scratch / "flying", args.fly, args.workers)
         copies = prefilled(spec, scratch / "flying", scratch / "end", args.report)
         out = subprocess.run([sys.executable, __file__, "--child", "end", str(scratch / "end"),
@@ -250,7 +253,8 @@ def main():
         if out.returncode:
             raise SystemExit(f"the end failed: {out.stderr}")
         wall, peak = out.stdout.split()
-        print(f"the end ({'--workers %d' % args.workers if args.workers else 'in-process'}): "
+        how = f"--workers {args.workers}" if args.workers else "in-process"
+        print(f"the end ({how}, {args.duration:g} s flights): "
               f"{copies} chunks on disk, the last 2 flown, flights.parquet and flights.csv of "
               f"{args.flights} rows written: {wall} s, driver peak RSS {peak} MiB  [{load()}]")
         if args.report:

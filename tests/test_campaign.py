@@ -275,18 +275,7 @@ def examples(example_campaigns):
     return example_campaigns
 
 
-# The numpy engine differs from the scalar run by more than 1e-9 on some flights of
-# S2_real (15 of S2_real_turbulence_noise's 200 measured, up to 3.7e-8 in
-# no_fall_climb_rate_margin and final_gamma_deg), and its flight of lowest margin
-# (118) is one of them: 4.2e-9. Not strict: another CPU's libm may land inside 1e-9.
-_INEXACT = pytest.mark.xfail(raises=AssertionError, strict=False,
-                             reason="the batch engine is not yet within 1e-9 of the scalar "
-                                    "run on every S2_real flight")
-
-
-@pytest.mark.parametrize("name", [
-    pytest.param(n, marks=_INEXACT) if n == "S2_real_turbulence_noise" else n
-    for n in EXAMPLES])
+@pytest.mark.parametrize("name", EXAMPLES)
 def test_each_flight_equals_its_single_offline_run(examples, name):
     directory = examples[name][0]
     rows = CampaignDirectory(directory).table().to_pylist()

@@ -45,9 +45,9 @@ __all__ = ["Distribution", "CampaignSpec", "load_campaign", "campaign_from_mappi
 DISTRIBUTIONS = ("uniform", "normal", "choice", "grid")
 # At most this many flights per campaign (grid cells x flights). The driver holds one
 # chunk at a time, but the report (and its summary) holds every row at once: measured
-# 5.2-5.4 kB per flight of 5 s (the table as Python objects and arrays, the two series
-# every 0.02 s), so 10^6 flights need about 5.5 GB, a quarter of a 24 GB machine
-# (docs/campaigns.md).
+# 11-12 kB per flight of 10 s (the table as Python objects and arrays, three series
+# every 0.02 s: 0.6 kB per second of flight), so 10^6 flights of 10 s need about 12 GB,
+# half of a 24 GB machine (docs/campaigns.md, bench/campaign_driver.py --report).
 MAX_FLIGHTS = 1_000_000
 # At most this many chunks (a pair of files each in DIR/chunks, a future each).
 MAX_CHUNKS = 100_000
@@ -218,7 +218,8 @@ def _check_total(total, flights, cells, where):
         cap = f"{MAX_FLIGHTS:_}".replace("_", " ")
         raise ParameterError(
             f"{where}: {what}: at most {cap} flights per campaign (the report holds every "
-            f"row at once, about 5.5 kB each); split it into campaigns of other seeds")
+            f"row at once, about 12 kB per flight of 10 s); split it into campaigns of "
+            f"other seeds")
 
 
 def _check_chunks(total, chunk, where):
