@@ -2,35 +2,41 @@
 law and metrics.
 
 Each flight is its resolved scenario (``Scenario.with_values`` of the base). The flights
-whose law is ``lq`` or ``trim`` are grouped by what chooses code paths (the tick clock,
-``structure`` of their PlantSimulator and law: which models are on) and each group is
-flown as one stack (swqa_core.batch.stack): every number of the plant, the law and the
-reference an (F,) array where the flights differ, through the very functions a single
-offline run calls (``simulate.fly``, ``flight_metrics``). The flights of the baselines
-(``px4``, ``ardupilot``: mode logic per flight) are flown one by one with ``simulate``.
+whose law is ``lq`` or ``trim`` are grouped by what fixes the shapes of their series
+(the tick clock, the sensor delay, whether the wind and the actuator models are on, the
+aerodynamic model) and each group is flown in one call of the compiled closed loop
+(swqa_core.sim.closed_loop): every flight's own PlantSimulator and law, built as a single
+run builds them, through the very kernels a single run (``simulate``), the plant node
+and the controller node run, so a flight's series are those of its single run bit for
+bit. The metrics are ``flight_metrics`` of the group's FlightRecord (numpy, over the
+flights at once). The flights of the baselines (``px4``, ``ardupilot``: Python laws) are
+flown one by one with ``simulate``, through the compiled plant.
 
 The reference path, its samples and the controller design depend on the design model
 and the path only; ``DesignCache`` computes each once per distinct value of the keys
 they depend on (``design.*``, ``path.*``, ``filter.*``), so a campaign that varies only
-the plant designs once. A flight equals ``simulate(its scenario)`` to ~1e-13 (numpy's
-SIMD exp and atan2 against the C library's, swqa_core.batch), and never depends on the
-other flights of its chunk.
+the plant designs once. A group flies on ``threads`` threads (default: the
+``OMP_NUM_THREADS`` of the environment, which Dask sets to 1 in its workers, else every
+core this process may use); a flight never depends on the other flights of its chunk,
+nor on the threads.
 """
 
+import os
 from dataclasses import dataclass, fields
 
 import numpy as np
 
-from ..analysis.metrics import flight_metrics, scenario_metrics
-from ..batch import stack, structure
+from ..analysis.metrics import REF_FIELDS, flight_metrics, scenario_metrics
+from ..batch import stack
 from ..control.factory import make_controller
 from ..design.reference import ReferenceSample
 from ..errors import SwqaError
+from ..sim.closed_loop import fly_flights as fly_compiled, reference_rows
 from ..sim.plant import PlantSimulator, initial_state
-from ..sim.simulate import fly, reference_samples, simulate
+from ..sim.simulate import flight_record, reference_samples, simulate
 
 __all__ = ["METRICS", "SERIES", "SERIES_STEP", "DesignCache", "FlightOutcome",
-           "fly_flights", "failure_reason", "series_grid"]
+           "fly_flights", "failure_reason", "series_grid", "default_threads"]
 
 # The metric columns of the result table, in order (flight_metrics' keys; those of the
 # wind and actuator models are NaN for the flights without them).
@@ -92,12 +98,20 @@ class DesignCache:
 
     def reference_columns(self, scenario):
         """{field: (n+1,) array} of ``references`` (to stack the samples of several)."""
+        return self._reference_arrays(scenario)[1]
+
+    def reference_rows(self, scenario):
+        """(n+1, 9) the REFERENCE rows of ``references``, what the compiled laws read."""
+        return self._reference_arrays(scenario)[2]
+
+    def _reference_arrays(self, scenario):
         refs = self.references(scenario)
         key = id(refs)
         if key not in self._columns:
             self._columns[key] = (refs, {f.name: np.array([getattr(r, f.name) for r in refs])
-                                         for f in fields(ReferenceSample)})
-        return self._columns[key][1]
+                                         for f in fields(ReferenceSample)},
+                                  reference_rows(refs))
+        return self._columns[key]
 
     def law(self, scenario, design):
         """A reset control law of the scenario's lq (of ``design``) or trim law, shared by
@@ -135,18 +149,29 @@ def failure_reason(metrics, k=None):
     return ""
 
 
-def fly_flights(scenarios, cache=None, grid=None):
+def default_threads():
+    """The threads a chunk flies on: ``OMP_NUM_THREADS`` when set (Dask sets 1 in its
+    workers), else the cores this process may run on."""
+    value = os.environ.get("OMP_NUM_THREADS", "")
+    if value.strip().isdigit() and int(value) > 0:
+        return int(value)
+    return len(os.sched_getaffinity(0))
+
+
+def fly_flights(scenarios, cache=None, grid=None, threads=None):
     """Fly resolved scenarios (a list; an entry may be the error that resolving its
     flight raised) and return their FlightOutcome, in order. ``grid``: the times [s] of
-    the series (default: every SERIES_STEP of the first scenario's flight)."""
+    the series (default: every SERIES_STEP of the first scenario's flight); ``threads``:
+    of the compiled closed loop (default ``default_threads()``)."""
     cache = cache if cache is not None else DesignCache()
+    threads = default_threads() if threads is None else int(threads)
     valid = [sc for sc in scenarios if not isinstance(sc, Exception)]
     grid = grid if grid is not None else (series_grid(valid[0]) if valid else np.zeros(0))
     count = len(scenarios)
     metrics = {name: np.full(count, np.nan) for name in METRICS}
     failure = [""] * count
     series = {name: None for name in SERIES}
-    groups, laws = {}, {}
+    groups = {}
     for i, sc in enumerate(scenarios):
         if isinstance(sc, Exception):
             failure[i] = f"scenario refused: {sc}"
@@ -160,17 +185,13 @@ def fly_flights(scenarios, cache=None, grid=None):
         if sc.controller.law not in _BATCHED_LAWS:
             _store(metrics, failure, series, [i], _fly_one(sc, cache), grid)
             continue
-        law = cache.law(sc, design)
-        plant = PlantSimulator(sc, initial_state(cache.references(sc)[0]))
         sim = sc.simulation
-        if id(law) not in laws:
-            laws[id(law)] = structure(law)
-        key = ((sim.plant_rate, sim.control_rate, sim.duration), sc.actuators.ideal,
-               structure(plant), laws[id(law)])
-        groups.setdefault(key, []).append((i, sc, plant, law))
+        key = ((sim.plant_rate, sim.control_rate, sim.duration), sc.sensors.delay_ticks,
+               sc.wind.active, sc.actuators.ideal, sc.aero.model)
+        groups.setdefault(key, []).append((i, sc, design))
     for members in groups.values():
         indices = [m[0] for m in members]
-        _store(metrics, failure, series, indices, _fly_stack(members, cache), grid)
+        _store(metrics, failure, series, indices, _fly_group(members, cache, threads), grid)
     for name in SERIES:
         if series[name] is None:
             series[name] = np.full((count, len(grid)), np.nan, dtype=np.float32)
@@ -183,32 +204,28 @@ def _fly_one(sc, cache):
     return scenario_metrics(result.record, sc), result.record
 
 
-def _fly_stack(members, cache):
-    """(metrics dict of (F,) arrays, record of the F flights) of one group."""
+def _fly_group(members, cache, threads):
+    """(metrics dict of (F,) arrays, record of the F flights) of one group: each flight's
+    PlantSimulator and law as a single run builds them, flown in one compiled call."""
     scenarios = [m[1] for m in members]
     first = scenarios[0]
-    plant = stack([m[2] for m in members])
-    law = stack([m[3] for m in members])
-    refs = cache.references(first)
-    if any(cache.references(sc) is not refs for sc in scenarios):
-        refs = _stacked_references([cache.reference_columns(sc) for sc in scenarios])
+    sim = first.simulation
+    plants = [PlantSimulator(sc, initial_state(cache.references(sc)[0])) for sc in scenarios]
+    laws = [cache.law(sc, m[2]) for sc, m in zip(scenarios, members)]
+    flown = fly_compiled(plants, laws, [cache.reference_rows(sc) for sc in scenarios],
+                         sim.control_rate, threads=threads)
+    columns = [cache.reference_columns(sc) for sc in scenarios]
+    if all(c is columns[0] for c in columns):
+        ref = {f: columns[0][f] for f in REF_FIELDS}
+    else:
+        ref = {f: np.stack([c[f] for c in columns]) for f in REF_FIELDS}
+    t = np.array([sim.tick_time(i) for i in range(sim.control_steps + 1)])
+    record = flight_record(flown, t, ref, first.wind.active, not first.actuators.ideal)
     with np.errstate(all="ignore"):
-        result = fly(plant, law, refs, first.simulation, not first.actuators.ideal,
-                     flights=len(members))
-        t_n = stack([sc.path for sc in scenarios]).t_N
-        out = flight_metrics(result.record, plant.model, t_n,
+        t_n = np.array([sc.path.t_N for sc in scenarios])
+        out = flight_metrics(record, stack([p.model for p in plants]), t_n,
                              stack([sc.no_fall for sc in scenarios]))
-    return out, result.record
-
-
-def _stacked_references(columns):
-    """ReferenceSamples per tick whose fields are (F,) arrays, from each flight's
-    reference columns (DesignCache.reference_columns)."""
-    names = list(columns[0])
-    stacked = {name: np.stack([c[name] for c in columns], axis=-1) for name in names}
-    ticks = len(stacked[names[0]])
-    return [ReferenceSample(**{name: stacked[name][i] for name in names})
-            for i in range(ticks)]
+    return out, record
 
 
 def _store(metrics, failure, series, indices, flown, grid):

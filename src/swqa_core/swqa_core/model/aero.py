@@ -19,21 +19,31 @@ Models (``aero.model``), alpha [rad] wrapped to (-pi, pi], coefficients per radi
           of that same normal force, 2 sin(a) (cos(a), sin(a)).
 
 The forces are L = q S C_L, D = q S C_D, M = q S c-bar C_M, q = rho V^2 / 2, as in
-(II.1)-(II.2) (``LongitudinalModel``). The coefficient functions are plain functions of
-floats, parameters passed in: the plant's derivative calls them in its hot path. Their
-``xp`` (swqa_core.batch) lets alpha and the parameters be (F,) arrays of flights.
+(II.1)-(II.2) (``LongitudinalModel``). The coefficient functions are kernels
+(swqa_core.jit) of floats, called by the plant's derivative in its hot path and from
+Python alike; ``coefficients(alpha, aero)`` takes the model and its parameters from an
+``AERO`` record (``aero_record``).
 """
 
 import math
 from dataclasses import dataclass
 
-from ..batch import SCALAR
+import numpy as np
+
+from ..jit import kernel
 from ..schema import param
 
-__all__ = ["AeroConfig", "AERO_MODELS", "stall_blend", "paper_coefficients",
-           "stall_coefficients"]
+__all__ = ["AeroConfig", "AERO_MODELS", "AERO", "aero_record", "stall_blend",
+           "paper_coefficients", "stall_coefficients", "coefficients"]
 
 AERO_MODELS = ("paper", "stall")
+PAPER, STALL = 0, 1                  # AERO["model"]: the index in AERO_MODELS
+
+# The parameters of the coefficient functions, per flight: the model, the paper's
+# coefficients per radian, the stall's alpha0 [rad], steepness M [1/rad] and x_cp [-].
+AERO = np.dtype([("model", np.int64), ("CL0", float), ("CL1", float), ("CD0", float),
+                 ("CD1", float), ("CD2", float), ("CM0", float), ("CM1", float),
+                 ("alpha0", float), ("M", float), ("x_cp", float)])
 
 
 @dataclass(frozen=True)
@@ -50,8 +60,8 @@ class AeroConfig:
                         "chord, fraction of c-bar")
 
     def coefficient_function(self, coef):
-        """(function, parameters) of the selected model: ``function(alpha, parameters,
-        xp=SCALAR) -> (C_L, C_D, C_M)``, alpha in radians; ``coef`` = (C_L0, C_L1, C_D0, C_D1, C_D2,
+        """(function, parameters) of the selected model: ``function(alpha, parameters)
+        -> (C_L, C_D, C_M)``, alpha in radians; ``coef`` = (C_L0, C_L1, C_D0, C_D1, C_D2,
         C_M0, C_M1) per radian."""
         coef = tuple(float(c) for c in coef)
         if self.model == "stall":
@@ -59,7 +69,15 @@ class AeroConfig:
         return paper_coefficients, coef
 
 
-def stall_blend(alpha, alpha0, m, xp=SCALAR):
+def aero_record(config, coef):
+    """The AERO record (a tuple in its field order) of AeroConfig ``config`` and the
+    coefficients ``coef`` per radian (``AeroCoefficients.per_radian``)."""
+    return ((AERO_MODELS.index(config.model),) + tuple(float(c) for c in coef)
+            + (math.radians(config.alpha0), float(config.M), float(config.x_cp)))
+
+
+@kernel
+def stall_blend(alpha, alpha0, m):
     """The blending sigmoid of Beard and McLain (2012), eq. 4.10.
 
         s(a) = (1 + e^(-M(a - a0)) + e^(M(a + a0))) / ((1 + e^(-M(a - a0))) (1 + e^(M(a + a0))))
@@ -79,33 +97,45 @@ def stall_blend(alpha, alpha0, m, xp=SCALAR):
     alpha : float, rad, in [-pi, pi].
     alpha0 : float, rad, in (0, pi/2).
     m : float, 1/rad, in (0, 200].
-    xp : swqa_core.batch namespace (ARRAY: alpha and the parameters may be arrays).
 
     Returns
     -------
     float in [0, 1].
     """
-    exp = xp.exp
-    return 1.0 - 1.0 / ((1.0 + exp(m * (alpha - alpha0))) * (1.0 + exp(-m * (alpha + alpha0))))
+    return 1.0 - 1.0 / ((1.0 + math.exp(m * (alpha - alpha0)))
+                        * (1.0 + math.exp(-m * (alpha + alpha0))))
 
 
-def paper_coefficients(alpha, coef, xp=SCALAR):
+@kernel
+def paper_coefficients(alpha, coef):
     """(C_L, C_D, C_M) of (II.1)-(II.2) at ``alpha`` [rad]; ``coef`` = (C_L0, C_L1, C_D0,
-    C_D1, C_D2, C_M0, C_M1), slopes per radian. Arithmetic only: any ``xp``."""
+    C_D1, C_D2, C_M0, C_M1), slopes per radian (a tuple)."""
     cl0, cl1, cd0, cd1, cd2, cm0, cm1 = coef
     return cl0 + cl1 * alpha, cd0 + cd1 * alpha + cd2 * alpha * alpha, cm0 + cm1 * alpha
 
 
-def stall_coefficients(alpha, params, xp=SCALAR):
+@kernel
+def stall_coefficients(alpha, params):
     """(C_L, C_D, C_M) of the paper's coefficients blended into a flat plate (module
     docstring) at ``alpha`` [rad]; ``params`` = (coef, alpha0 [rad], M [1/rad], x_cp [-]),
     ``coef`` as for ``paper_coefficients``."""
     coef, alpha0, m, x_cp = params
-    s = stall_blend(alpha, alpha0, m, xp)
+    s = stall_blend(alpha, alpha0, m)
     c_l, c_d, c_m = paper_coefficients(alpha, coef)
-    sin_a = xp.sin(alpha)
+    sin_a = math.sin(alpha)
     normal = 2.0 * sin_a                      # flat plate: normal force coefficient
     attached = 1.0 - s
-    return (attached * c_l + s * normal * xp.cos(alpha),
+    return (attached * c_l + s * normal * math.cos(alpha),
             attached * c_d + s * normal * sin_a,
             attached * c_m - s * x_cp * normal)
+
+
+@kernel
+def coefficients(alpha, aero):
+    """(C_L, C_D, C_M) at ``alpha`` [rad] of the model and parameters of the AERO record
+    ``aero``."""
+    coef = (aero["CL0"], aero["CL1"], aero["CD0"], aero["CD1"], aero["CD2"], aero["CM0"],
+            aero["CM1"])
+    if aero["model"] == STALL:
+        return stall_coefficients(alpha, (coef, aero["alpha0"], aero["M"], aero["x_cp"]))
+    return paper_coefficients(alpha, coef)

@@ -7,18 +7,28 @@ Profiles (``type``):
   step      d = amplitude for t >= start
   sine      d = amplitude * sin(2 pi frequency t + phase)
 A negative amplitude flips the sign (e.g. the sign-flipped (V.6)). Keys that a profile
-does not use keep their defaults and are ignored.
+does not use keep their defaults and are ignored. The formula is the kernel
+``disturbance(record, t)`` of a ``DISTURBANCE`` record (swqa_core.jit).
 """
 
 import math
 from dataclasses import dataclass
 
-from ..batch import SCALAR
+import numpy as np
+
+from ..jit import kernel
 from ..schema import param
 
-__all__ = ["DisturbanceConfig", "Disturbance", "DISTURBANCE_TYPES"]
+__all__ = ["DisturbanceConfig", "Disturbance", "DISTURBANCE_TYPES", "DISTURBANCE",
+           "disturbance"]
 
 DISTURBANCE_TYPES = ("none", "paper", "step", "sine")
+NONE, PAPER, STEP, SINE = 0, 1, 2, 3     # DISTURBANCE["type"]: the index in DISTURBANCE_TYPES
+
+# A disturbance of one flight: the profile (NONE when it is inactive), the amplitude
+# (dx, dz) [m/s^2], t_N [s], the step's start [s], the sine's frequency [Hz] and phase.
+DISTURBANCE = np.dtype([("type", np.int64), ("amplitude", float, (2,)), ("t_N", float),
+                        ("start", float), ("frequency", float), ("phase", float)])
 
 
 @dataclass(frozen=True)
@@ -33,31 +43,43 @@ class DisturbanceConfig:
     phase: float = param(0.0, "rad", "phase of a sine")
 
 
-class Disturbance:
-    """Callable d(t) -> (dx, dz) [m/s^2] of a DisturbanceConfig (of F flights when
-    stacked: swqa_core.batch)."""
+@kernel
+def disturbance(record, t):
+    """(dx, dz) [m/s^2] at ``t`` [s] of the DISTURBANCE ``record`` (module docstring)."""
+    kind = record["type"]
+    if kind == PAPER:
+        w = math.sin(1.1 * math.pi * math.sin(math.pi * t / record["t_N"]) + 1.0)
+    elif kind == STEP:
+        w = 1.0 if t >= record["start"] else 0.0
+    elif kind == SINE:
+        w = math.sin(2.0 * math.pi * record["frequency"] * t + record["phase"])
+    else:
+        return 0.0, 0.0
+    return record["amplitude"][0] * w, record["amplitude"][1] * w
 
-    xp = SCALAR
+
+@kernel
+def _disturbance(records, t):
+    return disturbance(records[0], t)
+
+
+class Disturbance:
+    """Callable d(t) -> (dx, dz) [m/s^2] of a DisturbanceConfig; ``record`` is its (1,)
+    DISTURBANCE array (type NONE when it is inactive)."""
 
     def __init__(self, config=DisturbanceConfig()):
         self.config = config
         self.kind = config.type
         self.amplitude = config.amplitude
+        c = config
+        self.record = np.array([(
+            DISTURBANCE_TYPES.index(c.type) if self.active else NONE,
+            tuple(float(a) for a in c.amplitude), float(c.t_N), float(c.start),
+            float(c.frequency), float(c.phase))], dtype=DISTURBANCE)
 
     @property
     def active(self):
         return self.kind != "none" and any(self.amplitude)
 
     def __call__(self, t):
-        c = self.config
-        ax, az = self.amplitude
-        sin = self.xp.sin
-        if self.kind == "paper":
-            w = sin(1.1 * math.pi * sin(math.pi * t / c.t_N) + 1.0)
-        elif self.kind == "step":
-            w = (t >= c.start) * 1.0
-        elif self.kind == "sine":
-            w = sin(2.0 * math.pi * c.frequency * t + c.phase)
-        else:
-            return 0.0, 0.0
-        return ax * w, az * w
+        return _disturbance(self.record, float(t))

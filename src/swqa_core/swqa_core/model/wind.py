@@ -27,8 +27,10 @@ The constant and the gust are evaluated at the RK4 stage times (like the disturb
 The turbulence is a sampled process: discretised exactly at the plant step h (state space
 and Van Loan's method, x_{k+1} = Phi x_k + w_k, w_k ~ N(0, Q_d)), started from its
 stationary distribution, and its sample y_k = C x_k is held over the RK4 step
-[t_k, t_k + h) (zero-order hold). Stacked (swqa_core.batch), a Wind is the wind of F
-flights: (F,) arrays where they differ, each flight with its own random stream.
+[t_k, t_k + h) (zero-order hold). The per-step formulas are kernels (swqa_core.jit) of a
+``WIND`` record and a ``TURBULENCE`` state: ``wind_at``, ``wind_stages`` (the winds of
+the next RK4 steps, which advance the turbulence) and ``turbulence_samples``; the
+normals they use are drawn beforehand from the flight's stream (swqa_core.model.noise).
 """
 
 import functools
@@ -37,15 +39,30 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..batch import SCALAR
+from ..jit import kernel
 from ..schema import param, section
 from .noise import BlockNormals, random_stream
 
 __all__ = ["WindConfig", "GustConfig", "DrydenConfig", "Wind", "DrydenTurbulence",
-           "gust_shape", "dryden_state_space", "discretize_white_noise", "WHITE_NOISE_INTENSITY"]
+           "gust_shape", "dryden_state_space", "discretize_white_noise", "WHITE_NOISE_INTENSITY",
+           "WIND", "DRYDEN", "TURBULENCE", "deterministic_wind", "wind_at", "wind_stages",
+           "turbulence_samples"]
 
 # Unit white noise of the Dryden forms: one-sided PSD 1 per rad/s = intensity pi.
 WHITE_NOISE_INTENSITY = math.pi
+
+# The sampled Dryden process x_{k+1} = Phi x_k + chol(Q_d) n_k, y_k = C x_k: the nonzero
+# entries of the block-diagonal Phi (Phi11, Phi22, Phi23, Phi32, Phi33), of the
+# lower-triangular chol(Q_d) (L11, L22, L32, L33) and of C (C11, C22, C23).
+DRYDEN = np.dtype([("phi", float, (5,)), ("noise_gain", float, (4,)), ("output", float, (3,))])
+# The wind of one flight: the constant (w_x, w_z) [m/s], the gust (on, amplitude
+# (A_x, A_z) [m/s], start t_s [s], length T [s]), the turbulence (on, its DRYDEN).
+WIND = np.dtype([("constant", float, (2,)), ("gust", np.bool_), ("gust_amplitude", float, (2,)),
+                 ("gust_start", float), ("gust_length", float), ("turbulent", np.bool_),
+                 ("dryden", DRYDEN)])
+# The state of the turbulence: x (3,) and the sample y = C x (u, w) [m/s] held over the
+# next step.
+TURBULENCE = np.dtype([("x", float, (3,)), ("y", float, (2,))])
 
 
 @dataclass(frozen=True)
@@ -86,11 +103,13 @@ class WindConfig:
         return any(self.constant) or any(self.gust.amplitude) or self.dryden.enabled
 
 
-def gust_shape(t, start, length, xp=SCALAR):
+@kernel
+def gust_shape(t, start, length):
     """(1 - cos(2 pi (t - t_s)/T)) / 2 for t_s <= t <= t_s + T, else 0: the 1 - cosine gust
-    per unit amplitude at ``t`` [s] (``start``, ``length`` [s] may be arrays of flights)."""
-    inside = (start <= t) & (t <= start + length)
-    return 0.5 * (1.0 - xp.cos(2.0 * math.pi * (t - start) / length)) * inside
+    per unit amplitude at ``t`` [s] (``start``, ``length`` [s])."""
+    if start <= t <= start + length:
+        return 0.5 * (1.0 - math.cos(2.0 * math.pi * (t - start) / length))
+    return 0.0
 
 
 def dryden_state_space(sigma_u, sigma_w, L_u, L_w, airspeed):
@@ -143,16 +162,115 @@ def _discretized(L_u, L_w, airspeed, dt):
     return out
 
 
+# -- the formulas ----------------------------------------------------------------------
+@kernel
+def turbulence_samples(dryden, state, normals, out):
+    """The next ``count`` = len(out) samples (u, w) [m/s] into ``out`` (count, 2), one per
+    step, advancing ``state`` (TURBULENCE) by as many steps with the normals ``normals``
+    (3 count,), three per step."""
+    p11, p22, p23, p32, p33 = (dryden["phi"][0], dryden["phi"][1], dryden["phi"][2],
+                               dryden["phi"][3], dryden["phi"][4])
+    l11, l22, l32, l33 = (dryden["noise_gain"][0], dryden["noise_gain"][1],
+                          dryden["noise_gain"][2], dryden["noise_gain"][3])
+    c1, c2, c3 = dryden["output"][0], dryden["output"][1], dryden["output"][2]
+    x1, x2, x3 = state["x"][0], state["x"][1], state["x"][2]
+    u, w = state["y"][0], state["y"][1]
+    for k in range(out.shape[0]):
+        out[k, 0] = u
+        out[k, 1] = w
+        n1, n2, n3 = normals[3 * k], normals[3 * k + 1], normals[3 * k + 2]
+        x1, x2, x3 = (p11 * x1 + l11 * n1,
+                      p22 * x2 + p23 * x3 + l22 * n2,
+                      p32 * x2 + p33 * x3 + l32 * n2 + l33 * n3)
+        u, w = c1 * x1, c2 * x2 + c3 * x3
+    state["x"][0], state["x"][1], state["x"][2] = x1, x2, x3
+    state["y"][0], state["y"][1] = u, w
+
+
+@kernel
+def deterministic_wind(wind, t):
+    """Constant plus gust of the WIND record ``wind`` at ``t`` [s]: (w_x, w_z) [m/s]."""
+    wx, wz = wind["constant"][0], wind["constant"][1]
+    if wind["gust"]:
+        shape = gust_shape(t, wind["gust_start"], wind["gust_length"])
+        wx, wz = wx + wind["gust_amplitude"][0] * shape, wz + wind["gust_amplitude"][1] * shape
+    return wx, wz
+
+
+@kernel
+def wind_at(wind, state, t):
+    """(w_x, w_z) [m/s] at the plant's current time ``t`` [s]: the deterministic wind
+    plus the turbulence sample held over the next step (``state``, TURBULENCE)."""
+    wx, wz = deterministic_wind(wind, t)
+    if wind["turbulent"]:
+        wx, wz = wx + state["y"][0], wz + state["y"][1]
+    return wx, wz
+
+
+@kernel
+def wind_stages(wind, state, t0, step, normals, out):
+    """The wind at the start, middle and end of each of the next ``count`` = len(out)
+    RK4 steps of ``step`` [s] from ``t0`` [s], (w_x0, w_z0, w_xm, w_zm, w_x1, w_z1) [m/s]
+    into ``out`` (count, 6), advancing the turbulence ``state`` by ``count`` samples
+    with the normals ``normals`` (3 count,; unused without turbulence). Over steps that
+    no gust can reach (one step spare) the stages are the constant wind."""
+    count = out.shape[0]
+    held = np.zeros((count, 2))
+    if wind["turbulent"]:
+        turbulence_samples(wind["dryden"], state, normals, held)
+    h = step
+    start, length = wind["gust_start"], wind["gust_length"]
+    if not wind["gust"] or not (start <= t0 + (count + 1) * h and t0 - h <= start + length):
+        wx, wz = wind["constant"][0], wind["constant"][1]
+        for k in range(count):
+            u, w = held[k, 0], held[k, 1]
+            out[k, 0], out[k, 1] = wx + u, wz + w
+            out[k, 2], out[k, 3] = wx + u, wz + w
+            out[k, 4], out[k, 5] = wx + u, wz + w
+        return
+    half = 0.5 * h
+    end_x, end_z = deterministic_wind(wind, t0)
+    for k in range(count):
+        t = t0 + k * h
+        start_x, start_z = end_x, end_z
+        middle_x, middle_z = deterministic_wind(wind, t + half)
+        end_x, end_z = deterministic_wind(wind, t + h)
+        u, w = held[k, 0], held[k, 1]
+        out[k, 0], out[k, 1] = start_x + u, start_z + w
+        out[k, 2], out[k, 3] = middle_x + u, middle_z + w
+        out[k, 4], out[k, 5] = end_x + u, end_z + w
+
+
+@kernel
+def _turbulence_samples(dryden, states, normals, out):
+    turbulence_samples(dryden[0], states[0], normals, out)
+
+
+@kernel
+def _deterministic_wind(winds, t):
+    return deterministic_wind(winds[0], t)
+
+
+@kernel
+def _wind_at(winds, states, t):
+    return wind_at(winds[0], states[0], t)
+
+
+@kernel
+def _wind_stages(winds, states, t0, step, normals, out):
+    wind_stages(winds[0], states[0], t0, step, normals, out)
+
+
 class DrydenTurbulence:
     """The sampled Dryden turbulence at step ``dt`` [s], with explicit state.
 
-    ``samples(count)`` returns the next ``count`` samples [(u, w), ...] [m/s] and advances
+    ``samples(count)`` returns the next ``count`` samples (count, 2) [m/s] and advances
     the state; ``current()`` is the sample of the next step. The state starts from the
     stationary distribution N(0, P), P = Phi P Phi^T + Q_d, so the variance is sigma^2
     from t = 0. Noise: three N(0, 1) per step from ``rng`` (the first row sets the start).
+    ``record`` (1,) DRYDEN and ``state`` (1,) TURBULENCE are what the kernels take;
+    ``normals`` hands out the stream's values.
     """
-
-    xp = SCALAR
 
     def __init__(self, config, dt, rng):
         self.config = config
@@ -161,16 +279,15 @@ class DrydenTurbulence:
                                                     config.L_u, config.L_w, config.airspeed)
         self.phi, self.qd, self.covariance, chol_p, chol_qd = _discretized(
             config.L_u, config.L_w, config.airspeed, self.dt)
-        self._normals = BlockNormals(rng)
-        start = chol_p @ np.array(self._normals.take(3))
-        self._x = [float(v) for v in start]
-        self._y = tuple(float(v) for v in self.c @ start)      # y_k = C x_k
-        # Block-diagonal Phi, C and lower-triangular chol(Q_d) as float constants.
+        self.normals = BlockNormals(rng)
+        start = chol_p @ np.array(self.normals.take(3))
+        self.state = np.zeros(1, dtype=TURBULENCE)
+        self.state[0]["x"] = [float(v) for v in start]
+        self.state[0]["y"] = [float(v) for v in self.c @ start]      # y_k = C x_k
         (p11, _, _), (_, p22, p23), (_, p32, p33) = self.phi.tolist()
         (l11, _, _), (_, l22, _), (_, l32, l33) = chol_qd.tolist()
-        c1, c2, c3 = self.c[0, 0], self.c[1, 1], self.c[1, 2]
-        self._constants = tuple(float(v) for v in (p11, p22, p23, p32, p33, l11, l22, l32,
-                                                   l33, c1, c2, c3))
+        self.record = np.array([((p11, p22, p23, p32, p33), (l11, l22, l32, l33),
+                                 (self.c[0, 0], self.c[1, 1], self.c[1, 2]))], dtype=DRYDEN)
 
     def stationary_std(self):
         """(std of u, std of w) [m/s] of the discrete process: sqrt(diag(C P C^T))."""
@@ -188,23 +305,12 @@ class DrydenTurbulence:
 
     def current(self):
         """(u, w) [m/s]: the sample held over the next step."""
-        return self._y
+        return tuple(self.state[0]["y"].tolist())
 
     def samples(self, count):
-        """The next ``count`` samples [(u, w), ...] [m/s], one per step."""
-        p11, p22, p23, p32, p33, l11, l22, l32, l33, c1, c2, c3 = self._constants
-        x1, x2, x3 = self._x
-        y = self._y
-        noise = iter(self._normals.take(3 * count))
-        out = []
-        for n1, n2, n3 in zip(noise, noise, noise):       # three N(0, 1) per step
-            out.append(y)
-            x1, x2, x3 = (p11 * x1 + l11 * n1,
-                          p22 * x2 + p23 * x3 + l22 * n2,
-                          p32 * x2 + p33 * x3 + l32 * n2 + l33 * n3)
-            y = (c1 * x1, c2 * x2 + c3 * x3)
-        self._x = [x1, x2, x3]
-        self._y = y
+        """The next ``count`` samples (count, 2) [m/s], one per step."""
+        out = np.empty((count, 2))
+        _turbulence_samples(self.record, self.state, self.normals.take_array(3 * count), out)
         return out
 
 
@@ -213,57 +319,43 @@ class Wind:
 
     ``at(t)`` is the wind at the plant's current time t; ``stages(t0, count)`` gives the
     winds of the next ``count`` RK4 steps from t0 at their stage times (start, middle,
-    end) and advances the turbulence by ``count`` samples.
+    end) and advances the turbulence by ``count`` samples. ``record`` is the (1,) WIND
+    array the kernels take, ``turbulence`` the DrydenTurbulence (None when off), whose
+    ``state`` they advance (a zero state without turbulence: ``state``).
     """
-
-    xp = SCALAR
 
     def __init__(self, config, step, seed):
         self.config = config
         self.step = float(step)
-        self._constant = tuple(float(v) for v in config.constant)
         g = config.gust
-        self._gust = (float(g.amplitude[0]), float(g.amplitude[1]), g.start, g.length) \
-            if any(g.amplitude) else None
         self.turbulence = (DrydenTurbulence(config.dryden, step, random_stream(seed, "dryden"))
                            if config.dryden.enabled else None)
+        self.state = (self.turbulence.state if self.turbulence is not None
+                      else np.zeros(1, dtype=TURBULENCE))
+        dryden = (self.turbulence.record[0] if self.turbulence is not None
+                  else np.zeros((), dtype=DRYDEN))
+        self.record = np.array([(
+            tuple(float(v) for v in config.constant), any(g.amplitude),
+            tuple(float(a) for a in g.amplitude), float(g.start), float(g.length),
+            self.turbulence is not None, dryden)], dtype=WIND)
 
     def deterministic(self, t):
         """Constant plus gust at ``t`` [s]: (w_x, w_z) [m/s]."""
-        wx, wz = self._constant
-        if self._gust is not None:
-            ax, az, start, length = self._gust
-            shape = gust_shape(t, start, length, self.xp)
-            wx, wz = wx + ax * shape, wz + az * shape
-        return wx, wz
+        return _deterministic_wind(self.record, float(t))
 
     def at(self, t):
         """(w_x, w_z) [m/s] at the plant's current time ``t`` [s] (the turbulence sample is
         the one held over the next step)."""
-        wx, wz = self.deterministic(t)
-        if self.turbulence is not None:
-            u, w = self.turbulence.current()
-            wx, wz = wx + u, wz + w
-        return wx, wz
+        return _wind_at(self.record, self.state, float(t))
 
     def stages(self, t0, count):
         """[(w_x0, w_z0, w_xm, w_zm, w_x1, w_z1), ...] [m/s]: the wind at the start, middle
         and end of each of the next ``count`` RK4 steps of ``step`` from ``t0``."""
-        held = (self.turbulence.samples(count) if self.turbulence is not None
-                else [(0.0, 0.0)] * count)
-        h = self.step
-        if self._gust is None or not self.xp.any(     # constant over these steps: no stage
-                (self._gust[2] <= t0 + (count + 1) * h)   # in [t_s, t_s + T] (one step spare)
-                & (t0 - h <= self._gust[2] + self._gust[3])):
-            wx, wz = self._constant
-            return [(wx + u, wz + w) * 3 for u, w in held]
-        half = 0.5 * h
-        deterministic = self.deterministic
-        end = deterministic(t0)
-        out = []
-        for i, (u, w) in enumerate(held):
-            t = t0 + i * h
-            start, middle, end = end, deterministic(t + half), deterministic(t + h)
-            out.append((start[0] + u, start[1] + w, middle[0] + u, middle[1] + w,
-                        end[0] + u, end[1] + w))
-        return out
+        out = np.empty((count, 6))
+        normals = (self.turbulence.normals.take_array(3 * count)
+                   if self.turbulence is not None else _NO_NORMALS)
+        _wind_stages(self.record, self.state, float(t0), self.step, normals, out)
+        return [tuple(row) for row in out.tolist()]
+
+
+_NO_NORMALS = np.zeros(0)

@@ -5,27 +5,34 @@ Plant and controller share one clock: tick n is at t_n = n / control_rate. At ea
 the controller answers the measured state (``PlantSimulator.measure``, the true state
 unless the scenario's sensors say otherwise) and the plant holds the answer over the
 period (``PlantSimulator.advance``): the very calls the plant node makes, and the
-controller is the very stepper object the controller node steps.
+controller is the very stepper object the controller node steps. A compiled law (lq,
+trim) flies the whole loop in one kernel call (swqa_core.sim.closed_loop: the same
+kernels, in the same order, as those calls); any other law (the px4 and ardupilot
+baselines) is stepped from Python, tick by tick, through the same compiled plant.
 """
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..analysis.metrics import REF_FIELDS, FlightRecord
 from ..control.factory import make_controller
-from .plant import PlantSimulator, initial_state
+from ..control.lq_bj import LQ, OPEN_LOOP, command_of
+from .closed_loop import DETAIL_COLUMNS, SERIES_COLUMNS, fly_flights, reference_rows
+from .plant import PeriodReport, PlantSimulator, initial_state
 
-__all__ = ["simulate", "fly", "reference_samples", "SimulationResult"]
+__all__ = ["simulate", "fly", "reference_samples", "SimulationResult", "flight_record",
+           "compiled_law"]
 
 
 @dataclass
 class SimulationResult:
     record: FlightRecord   # the true states
-    outputs: list          # controller output per tick
+    outputs: Sequence      # controller output (Command) per tick
     clipped: np.ndarray    # (n,) bool: an actuator limit (clip or rate) acted over period n
     measured: np.ndarray   # (n+1, 6) the states the controller read
-    periods: list          # PeriodReport per period (n)
+    periods: Sequence      # PeriodReport per period (n)
 
 
 def simulate(scenario, design=None, path=None, law=None, model=None):
@@ -52,7 +59,18 @@ def reference_samples(path, simulation):
     return [path.sample(simulation.tick_time(i)) for i in range(simulation.control_steps + 1)]
 
 
-def fly(plant, law, refs, simulation, modelled, flights=None):
+def compiled_law(law):
+    """The kind (OPEN_LOOP, LQ) of a law the compiled closed loop flies, or None."""
+    from ..control.lq_bj import ControlLaw
+    from ..control.trim import TrimLaw
+    if type(law) is ControlLaw:
+        return LQ
+    if type(law) is TrimLaw:
+        return OPEN_LOOP
+    return None
+
+
+def fly(plant, law, refs, simulation, modelled):
     """The closed loop: at each tick the law answers the measured state, the plant holds
     the answer over the period (the order of the plant node's calls). Returns the
     SimulationResult.
@@ -63,14 +81,14 @@ def fly(plant, law, refs, simulation, modelled, flights=None):
     refs : ReferenceSample per tick (``reference_samples``).
     simulation : SimulationConfig (the tick clock).
     modelled : bool, record the commanded and the actual thrust (actuators not ideal).
-    flights : None for one flight; F for a stacked plant and law (swqa_core.batch): each
-        series of the record then has the flight first, (F, n+1, ...), ``clipped`` is
-        (F, n), and the per-tick objects are not kept (``outputs``, ``measured`` and
-        ``periods`` are None: F flights of them would not fit in memory).
+
+    A compiled law flies in one kernel call (module docstring); the plant and the law
+    end in the state of the flight's end either way.
     """
+    kind = compiled_law(law)
+    if kind is not None:
+        return _fly_compiled(plant, law, kind, refs, simulation, modelled)
     n = simulation.control_steps
-    xp = plant.xp
-    keep = flights is None
     states, measured, outputs, thrusts, moments, periods = [], [], [], [], [], []
     winds, alphas, commanded, actual, limited = [], [], [], [], []
     for i in range(n + 1):
@@ -81,15 +99,13 @@ def fly(plant, law, refs, simulation, modelled, flights=None):
         seen = plant.measure(i)
         out = law.step(t, seen, refs[i])
         commanded.append(out.thrust)
-        if keep:
-            measured.append(seen)
-            outputs.append(out)
+        measured.append(seen)
+        outputs.append(out)
         if i == n:
-            thrust, moment = plant.actuators.apply(out.thrust, out.moment, xp)[:2]
+            thrust, moment = plant.actuators.apply(out.thrust, out.moment)[:2]
         else:
             report = plant.advance(t, out.thrust, out.moment)
-            if keep:
-                periods.append(report)
+            periods.append(report)
             if i == 0:
                 actual.append(report.thrust)
             actual.append(report.actual_thrust)
@@ -98,37 +114,76 @@ def fly(plant, law, refs, simulation, modelled, flights=None):
         thrusts.append(thrust)
         moments.append(moment)
     record = FlightRecord(
-        t=np.array([simulation.tick_time(i) for i in range(n + 1)]),
-        state=_series(states, flights),
-        ref={f: _reference_series([getattr(r, f) for r in refs]) for f in REF_FIELDS},
-        thrust=_series(thrusts, flights), moment=_series(moments, flights),
-        wind=_series(winds, flights) if plant.wind is not None else None,
-        commanded_thrust=_series(commanded, flights) if modelled else None,
-        actual_thrust=_series(actual, flights) if modelled else None,
-        alpha=_series(alphas, flights))
-    return SimulationResult(record, outputs if keep else None, _series(limited, flights),
-                            _series(measured, None) if keep else None,
-                            periods if keep else None)
+        t=_tick_times(simulation), state=np.array(states),
+        ref={f: np.array([getattr(r, f) for r in refs]) for f in REF_FIELDS},
+        thrust=np.array(thrusts), moment=np.array(moments),
+        wind=np.array(winds) if plant.wind is not None else None,
+        commanded_thrust=np.array(commanded) if modelled else None,
+        actual_thrust=np.array(actual) if modelled else None,
+        alpha=np.array(alphas))
+    return SimulationResult(record, outputs, np.array(limited), np.array(measured), periods)
 
 
-def _series(samples, flights):
-    """The samples of each tick as one array: (n, ...) for one flight; for F stacked
-    flights, whose samples hold floats (equal for all) or (F,) arrays, (F, n, ...)."""
-    if flights is None:
-        return np.array(samples)
-    shape = (flights,)
-
-    def columns(sample):
-        if isinstance(sample, tuple):
-            return np.array([np.broadcast_to(v, shape) for v in sample])
-        return np.broadcast_to(sample, shape)
-
-    out = np.array([columns(sample) for sample in samples])
-    return np.ascontiguousarray(np.moveaxis(out, -1, 0))
+def _tick_times(simulation):
+    return np.array([simulation.tick_time(i) for i in range(simulation.control_steps + 1)])
 
 
-def _reference_series(values):
-    """One reference field over the ticks: (n,) when the flights share the reference,
-    (F, n) when they do not (stacked ReferenceSamples of several designs)."""
-    out = np.array(values)
-    return out.T.copy() if out.ndim == 2 else out
+def flight_record(flown, t, ref, windy, modelled, flight=None):
+    """The FlightRecord of compiled flights (closed_loop.FlownFlights): of flight
+    ``flight`` (an index: series (n+1, ...)), or of all (None: the flight first,
+    (F, n+1, ...)). ``t`` (n+1,) the tick times, ``ref`` {field: (n+1,) or (F, n+1)} the
+    reference series, ``windy`` / ``modelled`` whether the wind / the commanded and
+    actual thrust series are kept."""
+    pick = slice(None) if flight is None else flight
+    states, series = flown.states[pick], flown.series[pick]
+
+    def column(name):
+        return np.ascontiguousarray(series[..., SERIES_COLUMNS.index(name)])
+
+    wind = series[..., SERIES_COLUMNS.index("wind_x"):SERIES_COLUMNS.index("wind_z") + 1]
+    return FlightRecord(
+        t=t, state=np.ascontiguousarray(states), ref=ref, thrust=column("thrust"),
+        moment=column("moment"), wind=np.ascontiguousarray(wind) if windy else None,
+        commanded_thrust=column("commanded_thrust") if modelled else None,
+        actual_thrust=column("actual_thrust") if modelled else None, alpha=column("alpha"))
+
+
+def _fly_compiled(plant, law, kind, refs, simulation, modelled):
+    n = simulation.control_steps
+    flown = fly_flights([plant], [law], [reference_rows(refs)], simulation.control_rate,
+                        details=True, write_back=True)
+    record = flight_record(flown, _tick_times(simulation),
+                           {f: np.array([getattr(r, f) for r in refs]) for f in REF_FIELDS},
+                           plant.wind is not None, modelled, flight=0)
+    details = flown.details[0]
+    columns = dict(zip([name for name, _ in DETAIL_COLUMNS],
+                       np.split(details, np.cumsum([size for _, size in DETAIL_COLUMNS])[:-1],
+                                axis=1)))
+    limited = flown.series[0, :n, SERIES_COLUMNS.index("limited")] != 0.0
+    return SimulationResult(
+        record, _Items(n + 1, lambda i: command_of(columns["command"][i], refs[i], kind)),
+        limited, np.ascontiguousarray(columns["measured"]),
+        _Items(n, lambda i: PeriodReport.from_values(columns["report"][i].tolist())))
+
+
+class _Items(Sequence):
+    """A read-only sequence whose items are made on first access (the Commands and
+    PeriodReports of a compiled flight: most callers read none of them)."""
+
+    def __init__(self, count, make):
+        self._items = [None] * count
+        self._make = make
+
+    def __len__(self):
+        return len(self._items)
+
+    def __getitem__(self, index):
+        if isinstance(index, slice):
+            return [self[i] for i in range(*index.indices(len(self._items)))]
+        if index < 0:
+            index += len(self._items)
+        if not 0 <= index < len(self._items):
+            raise IndexError("index out of range")
+        if self._items[index] is None:
+            self._items[index] = self._make(index)
+        return self._items[index]

@@ -1,0 +1,229 @@
+"""The compiler of the per-step formulas: numba, with its cache on disk, loaded lazily.
+
+Every per-step formula of the plant (dynamics and RK4, aerodynamics, wind, disturbance,
+actuators, sensors) and of the compiled control laws is a plain Python function of
+floats and arrays, written once in its own module and marked ``@kernel``. The scalar
+path (the nodes' ``PlantSimulator.measure/advance`` and ``law.step``, ``simulate``) and
+the batch path (swqa_core.campaign.engine) call the very same kernels, so one flight
+computes the same IEEE operations whoever flies it:
+
+    @kernel
+    def stall_blend(alpha, alpha0, m): ...      # called from Python or from a kernel
+
+A ``Kernel`` is a proxy of its function. numba is imported, and every kernel given a
+numba dispatcher (``njit``: nopython, ``error_model='numpy'`` so that a division by
+zero gives inf or nan as in numpy, no fast-math: IEEE operations in source order), only
+when the first kernel is called, so a process that never computes (swqa-run, the
+recorder, swqa-scenario) does not pay numba's import (0.4 s). A kernel calls another
+by its name as usual; numba sees the proxy as the other kernel's dispatcher
+(``_numba_type_``). Loops over flights are written ``jit.prange(count)``: numba's
+``prange`` once compiled with ``parallel=True``, ``range`` otherwise.
+
+The machine code is cached on disk (``cache_directory``), one entry per kernel and
+argument types, keyed by the digest of the sources of every kernel module together
+(``KERNEL_MODULES``): numba's own key is the source of the function's own file only, so
+a change to a kernel in another file that it calls would leave a stale entry; here any
+change to any kernel module recompiles them all. ``python -m swqa_core.jit`` compiles
+or loads every kernel the project calls (``make setup`` runs it), and prints the time.
+``NUMBA_DISABLE_JIT=1`` runs the kernels as the Python they are (slow, for debugging
+and for tests that patch ``math``).
+"""
+
+import functools
+import hashlib
+import importlib
+import os
+import sys
+import threading
+import time
+from pathlib import Path
+
+__all__ = ["kernel", "Kernel", "prange", "compiled", "cache_directory", "KERNEL_MODULES",
+           "kernel_digest", "warm_up"]
+
+# The modules that define kernels (relative to the package): their sources together
+# key the cache. tests/test_jit.py checks that every module using @kernel is listed.
+KERNEL_MODULES = (
+    "model/aero.py", "model/dynamics.py", "model/disturbance.py", "model/wind.py",
+    "model/actuators.py", "model/sensors.py", "control/lq_bj.py", "sim/plant.py",
+    "sim/closed_loop.py")
+
+# numba's options for every kernel: nopython, IEEE results of numpy's error model, the
+# GIL released (a Dask worker's other threads run meanwhile).
+_OPTIONS = {"error_model": "numpy", "nogil": True}
+_PACKAGE = Path(__file__).resolve().parent
+_KERNELS = []                   # every Kernel, in the order of definition
+_lock = threading.Lock()
+_compiled = False
+
+prange = range                  # numba.prange once kernels are compiled (module docstring)
+
+
+class Kernel:
+    """A per-step formula, compiled by numba on its first call (module docstring).
+
+    Calling it calls the compiled function (or, under NUMBA_DISABLE_JIT, the Python
+    function); ``py_func`` is the Python function; ``dispatcher`` the numba dispatcher.
+    """
+
+    def __init__(self, function, parallel):
+        self.py_func = function
+        self.parallel = parallel
+        self._dispatcher = None
+        functools.update_wrapper(self, function)
+        _KERNELS.append(self)
+
+    @property
+    def dispatcher(self):
+        if self._dispatcher is None:
+            compiled()
+        return self._dispatcher
+
+    @property
+    def _numba_type_(self):
+        """What numba types this proxy as inside another kernel: this kernel."""
+        from numba.core import types
+        return types.Dispatcher(self.dispatcher)
+
+    def __call__(self, *args):
+        return self.dispatcher(*args)
+
+    def __repr__(self):
+        return f"<kernel {self.py_func.__module__}.{self.py_func.__qualname__}>"
+
+
+def kernel(function=None, *, parallel=False):
+    """Mark ``function`` as a kernel (module docstring); ``parallel``: its ``jit.prange``
+    loops run on numba's threads (the caller sets how many, ``numba.set_num_threads``)."""
+    if function is None:
+        return functools.partial(kernel, parallel=parallel)
+    return Kernel(function, parallel)
+
+
+def compiled():
+    """Import numba and give every kernel its dispatcher (nothing is compiled yet: each
+    compiles, or loads from the cache, at its first call with new argument types)."""
+    global _compiled, prange
+    if _compiled:
+        return
+    with _lock:
+        if _compiled:
+            return
+        import numba
+        for module in KERNEL_MODULES:      # every kernel defined before any is dispatched
+            importlib.import_module(_module_name(module))
+        if not numba.config.DISABLE_JIT:
+            prange = numba.prange
+        cache = _cache_class()
+        for k in list(_KERNELS):
+            dispatcher = numba.njit(parallel=k.parallel, **_OPTIONS)(k.py_func)
+            if not numba.config.DISABLE_JIT:
+                dispatcher._cache = cache(k.py_func)
+            k._dispatcher = dispatcher
+        _compiled = True
+
+
+def _module_name(path):
+    return "swqa_core." + path[:-3].replace("/", ".")
+
+
+@functools.lru_cache(maxsize=1)
+def kernel_digest():
+    """SHA-256 (hex) of the sources of this module (the compiler's options) and of
+    KERNEL_MODULES, in their order, and of numba's version: the key of the cache."""
+    import numba
+    digest = hashlib.sha256(numba.__version__.encode())
+    for module in ("jit.py",) + KERNEL_MODULES:
+        digest.update(module.encode() + b"\0" + (_PACKAGE / module).read_bytes())
+    return digest.hexdigest()
+
+
+def cache_directory():
+    """Where compiled kernels are kept: ``$NUMBA_CACHE_DIR/swqa_core-<digest>`` when that
+    variable is set, else ``<package>/__pycache__/kernels-<digest>`` when the package's
+    directory is writable (a source tree or a venv), else
+    ``~/.cache/swqa_core/kernels-<digest>``; <digest> is 16 hex digits of
+    ``kernel_digest``."""
+    tag = kernel_digest()[:16]
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return Path(os.environ["NUMBA_CACHE_DIR"]) / f"swqa_core-{tag}"
+    if os.access(_PACKAGE, os.W_OK):
+        return _PACKAGE / "__pycache__" / f"kernels-{tag}"
+    return Path.home() / ".cache" / "swqa_core" / f"kernels-{tag}"
+
+
+@functools.lru_cache(maxsize=1)
+def _locator_class():
+    """A numba cache locator that puts every kernel in ``cache_directory()`` and stamps
+    it with ``kernel_digest()`` (not with the kernel's own file)."""
+    from numba.core.caching import _CacheLocator
+
+    directory = cache_directory()
+
+    class KernelLocator(_CacheLocator):
+        def __init__(self, py_func, py_file):
+            self._lineno = py_func.__code__.co_firstlineno
+            # a subdirectory per source directory: model/ and control/ may hold kernels
+            # of one name (numba names an entry by file name, function and line)
+            self._path = directory / Path(py_file).parent.name
+
+        def get_cache_path(self):
+            return str(self._path)
+
+        def get_source_stamp(self):
+            return kernel_digest()
+
+        def get_disambiguator(self):
+            return str(self._lineno)
+
+        @classmethod
+        def from_function(cls, py_func, py_file):
+            self = cls(py_func, py_file)
+            try:
+                self.ensure_cache_path()
+            except OSError:
+                return None
+            return self
+
+    return KernelLocator
+
+
+@functools.lru_cache(maxsize=1)
+def _cache_class():
+    """numba's FunctionCache with only the kernel locator (``_locator_class``)."""
+    from numba.core.caching import CompileResultCacheImpl, FunctionCache
+
+    class Impl(CompileResultCacheImpl):
+        _locator_classes = [_locator_class()]
+
+    class KernelCache(FunctionCache):
+        _impl_class = Impl
+
+    return KernelCache
+
+
+def warm_up():
+    """Compile (or load from the cache) every kernel with the argument types the project
+    calls it with: fly a short flight of every plant model and compiled law offline, in
+    a batch and through the scalar calls of the nodes. Returns the wall time [s]."""
+    started = time.perf_counter()
+    from .sim.closed_loop import warm_up as fly_everything
+    fly_everything()
+    return time.perf_counter() - started
+
+
+def main(argv=None):
+    import argparse
+    parser = argparse.ArgumentParser(
+        prog="python -m swqa_core.jit",
+        description="Compile every kernel into the on-disk cache (or load it from there).")
+    parser.parse_args(argv)
+    started = time.perf_counter()
+    compiled()
+    elapsed = warm_up()
+    print(f"swqa_core kernels: {time.perf_counter() - started:.1f} s to compile or load "
+          f"({elapsed:.1f} s flying), cache {cache_directory()}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,281 @@
+"""The closed loop compiled: F flights of a compiled law (lq, trim) and their plants,
+tick by tick, in one kernel call.
+
+Per flight and per tick n at t_n = n / control_rate, in the order of the plant node's
+and the controller node's calls (sim.simulate.fly is the same loop in Python):
+
+    record the state, the wind and alpha at t_n      (wind_at, air_data)
+    measured = the sensors at tick n                 (model.sensors.measure)
+    command = the law's step                         (control.lq_bj.control_step)
+    hold it over the period (the last: its limits)   (sim.plant.advance_period)
+
+``fly_flight`` is that loop for one flight; ``fly_flights`` packs the flights' plants
+(fresh PlantSimulators: their records, states and the normals of the whole flight,
+``PlantSimulator.draws``), laws and reference rows into arrays, flies them on one
+thread (a plain loop) or on several (``jit.prange`` over flights) and returns the
+series. ``simulate`` flies one flight through it with the per-tick details; a campaign
+(swqa_core.campaign.engine) flies a chunk's flights. The kernels are those of the
+scalar path, so a flight's numbers are the same whoever flies it, bit for bit, and never
+depend on the other flights of its call.
+"""
+
+import threading
+from typing import NamedTuple
+
+import numpy as np
+
+from .. import jit
+from ..control.lq_bj import COMMAND_SIZE, REFERENCE, control_step
+from ..jit import kernel
+from ..model.actuators import limit
+from ..model.dynamics import air_data
+from ..model.sensors import measure
+from ..model.wind import wind_at
+from .plant import REPORT, advance_period
+
+__all__ = ["SERIES_COLUMNS", "DETAIL_COLUMNS", "FlownFlights", "fly_flight", "fly_flights",
+           "reference_rows", "warm_up"]
+
+# The series of every tick (F, n+1, 8): the command as the actuators held it (the last
+# one: its limits only), the wind, the command as the law asked, the actual thrust the
+# body felt (sample 0: the first held command), alpha of the plant's air data, and
+# whether a limit acted over the period that starts at the tick (0 at the last tick).
+SERIES_COLUMNS = ("thrust", "moment", "wind_x", "wind_z", "commanded_thrust",
+                  "actual_thrust", "alpha", "limited")
+_THRUST, _MOMENT, _WIND_X, _WIND_Z, _COMMANDED, _ACTUAL, _ALPHA, _LIMITED = range(8)
+# The details of every tick (for one flight's SimulationResult): the measured state (6),
+# the law's COMMAND (18) and the REPORT of the period that starts at the tick (11; zeros
+# at the last tick).
+DETAIL_COLUMNS = (("measured", 6), ("command", COMMAND_SIZE), ("report", len(REPORT)))
+_DETAILS = 6 + COMMAND_SIZE + len(REPORT)
+
+
+class FlownFlights(NamedTuple):
+    """What ``fly_flights`` returns: ``states`` (F, n+1, 6) the true states of the ticks,
+    ``series`` (F, n+1, 8) of SERIES_COLUMNS, ``details`` (F, n+1, 35) of
+    DETAIL_COLUMNS or None."""
+
+    states: np.ndarray
+    series: np.ndarray
+    details: object
+
+
+@kernel
+def fly_flight(plant, body, actuators, turbulence, line, turbulence_normals, noise_normals,
+               law, law_state, references, control_rate, states, series, details):
+    """Fly one flight from tick 0 (module docstring).
+
+    Parameters
+    ----------
+    plant : PLANT record; body (8,), actuators (ACTUATOR_STATE), turbulence
+        (TURBULENCE), line (d + 1, 6): its states at tick 0, updated.
+    turbulence_normals : (3 substeps n,) the turbulence's normals (empty without it).
+    noise_normals : (6 (n + 1),) the sensor noise's normals (empty without noise).
+    law : LAW record; law_state : LAW_STATE record at its reset, updated.
+    references : (n + 1, 9) the REFERENCE rows of the ticks.
+    control_rate : float, Hz.
+    states : (n + 1, 6), series : (n + 1, 8), written; details : (n + 1, 35) written, or
+        (0, 35) for none.
+    """
+    ticks = references.shape[0]
+    n = ticks - 1
+    per_period = 3 * plant["substeps"]
+    noisy = plant["sensors"]["noisy"]
+    windy = plant["windy"]
+    keep = details.shape[0] > 0
+    measured = np.empty(6)
+    command = np.empty(COMMAND_SIZE)
+    report = np.zeros(11)
+    for i in range(ticks):
+        t = i / control_rate
+        for j in range(6):
+            states[i, j] = body[j]
+        wx, wz = 0.0, 0.0
+        if windy:
+            wx, wz = wind_at(plant["wind"], turbulence, t)
+        series[i, _WIND_X], series[i, _WIND_Z] = wx, wz
+        series[i, _ALPHA] = air_data(plant["airframe"], body[2], body[3], body[4], wx, wz)[2]
+        noise = noise_normals[6 * i:6 * i + 6] if noisy else noise_normals
+        measure(plant["sensors"], line, i, body[:6], noise, measured)
+        control_step(law, law_state, measured, references[i], command)
+        series[i, _COMMANDED] = command[0]
+        if i == n:
+            thrust, moment, _ = limit(plant["actuators"], command[0], command[1])
+            series[i, _LIMITED] = 0.0
+            report[:] = 0.0
+        else:
+            advance_period(plant, body, actuators, turbulence, t, command[0], command[1],
+                           turbulence_normals[per_period * i:per_period * (i + 1)], report)
+            if i == 0:
+                series[0, _ACTUAL] = report[0]
+            series[i + 1, _ACTUAL] = report[5]
+            series[i, _LIMITED] = report[2]
+            thrust, moment = report[0], report[1]
+        series[i, _THRUST], series[i, _MOMENT] = thrust, moment
+        if keep:
+            for j in range(6):
+                details[i, j] = measured[j]
+            for j in range(COMMAND_SIZE):
+                details[i, 6 + j] = command[j]
+            for j in range(11):
+                details[i, 6 + COMMAND_SIZE + j] = report[j]
+
+
+@kernel
+def _fly_serial(plants, bodies, actuators, turbulence, lines, turbulence_normals,
+                noise_normals, laws, law_index, law_states, references, reference_index,
+                control_rate, states, series, details):
+    for f in range(plants.shape[0]):
+        fly_flight(plants[f], bodies[f], actuators[f], turbulence[f], lines[f],
+                   turbulence_normals[f], noise_normals[f], laws[law_index[f]],
+                   law_states[f], references[reference_index[f]], control_rate, states[f],
+                   series[f], details[f])
+
+
+@kernel(parallel=True)
+def _fly_parallel(plants, bodies, actuators, turbulence, lines, turbulence_normals,
+                  noise_normals, laws, law_index, law_states, references, reference_index,
+                  control_rate, states, series, details):
+    for f in jit.prange(plants.shape[0]):
+        fly_flight(plants[f], bodies[f], actuators[f], turbulence[f], lines[f],
+                   turbulence_normals[f], noise_normals[f], laws[law_index[f]],
+                   law_states[f], references[reference_index[f]], control_rate, states[f],
+                   series[f], details[f])
+
+
+_parallel_lock = threading.Lock()     # numba's threading layers: one parallel call at a time
+
+
+def reference_rows(refs):
+    """(n + 1, 9) float array: the REFERENCE fields of the ReferenceSamples ``refs``."""
+    return np.array([[getattr(r, name) for name in REFERENCE] for r in refs], dtype=float)
+
+
+def _table(objects):
+    """(unique objects in order of first appearance, index of each object) by identity."""
+    seen, unique, index = {}, [], np.empty(len(objects), dtype=np.int64)
+    for k, obj in enumerate(objects):
+        key = id(obj)
+        if key not in seen:
+            seen[key] = len(unique)
+            unique.append(obj)
+        index[k] = seen[key]
+    return unique, index
+
+
+def _rows(arrays):
+    """(F, max length) float array of 1-D arrays, zero-padded."""
+    out = np.zeros((len(arrays), max((len(a) for a in arrays), default=0)))
+    for k, a in enumerate(arrays):
+        out[k, :len(a)] = a
+    return out
+
+
+def fly_flights(plants, laws, references, control_rate, details=False, threads=1,
+                write_back=False):
+    """Fly F flights from tick 0 in one kernel call.
+
+    Parameters
+    ----------
+    plants : F PlantSimulators at tick 0, of one tick clock and sensor delay (their
+        streams are advanced: each is flown once).
+    laws : F compiled laws (ControlLaw or TrimLaw, reset); one object may serve several
+        flights (each flight steps its own copy of the law's state).
+    references : F (n + 1, 9) arrays of REFERENCE rows (``reference_rows``); one array
+        may serve several flights.
+    control_rate : float, Hz (the clock of ``simulation.tick_time``).
+    details : bool, also return the per-tick DETAIL_COLUMNS.
+    threads : int, numba threads over the flights (1: a plain loop on this thread).
+    write_back : bool, leave each plant and law in the state of its flight's end, as the
+        tick-by-tick calls would (then each law may serve one flight only).
+
+    Returns
+    -------
+    FlownFlights.
+    """
+    count = len(plants)
+    periods = references[0].shape[0] - 1
+    draws = [p.draws(periods) for p in plants]
+    laws, law_index = _table(laws)
+    tables, reference_index = _table(references)
+    args = (np.concatenate([p.record for p in plants]),
+            np.stack([p.body for p in plants]),
+            np.concatenate([p.actuator_dynamics.state for p in plants]),
+            np.concatenate([p.turbulence for p in plants]),
+            np.stack([p.sensors.line for p in plants]),
+            _rows([d[0] for d in draws]), _rows([d[1] for d in draws]),
+            np.concatenate([law.record for law in laws]), law_index,
+            np.concatenate([laws[k].state for k in law_index]),
+            np.stack(tables), reference_index, float(control_rate))
+    ticks = periods + 1
+    states = np.empty((count, ticks, 6))
+    series = np.zeros((count, ticks, len(SERIES_COLUMNS)))
+    kept = np.empty((count, ticks if details else 0, _DETAILS))
+    if threads > 1 and count > 1:
+        import numba
+        with _parallel_lock:
+            before = numba.get_num_threads()
+            numba.set_num_threads(min(int(threads), numba.config.NUMBA_NUM_THREADS))
+            try:
+                _fly_parallel(*args, states, series, kept)
+            finally:
+                numba.set_num_threads(before)
+    else:
+        _fly_serial(*args, states, series, kept)
+    if write_back:
+        if len(laws) != count:
+            raise ValueError("write_back: a law serves several flights")
+        for k, (plant, law) in enumerate(zip(plants, laws)):
+            plant.body[:] = args[1][k]
+            plant.actuator_dynamics.state[0] = args[2][k]
+            plant.turbulence[0] = args[3][k]
+            plant.sensors.line[:] = args[4][k]
+            plant.sensors.tick = ticks
+            law.state[0] = args[9][k]
+    return FlownFlights(states, series, kept if details else None)
+
+
+def warm_up():
+    """Compile (or load) every kernel with the argument types the project calls it with:
+    a short flight of every plant model under the lq and trim laws offline and in a
+    batch (serial and parallel), and the scalar calls of the nodes and of the design."""
+    import math
+
+    from ..analysis.metrics import scenario_metrics
+    from ..control.lq_bj import incremental_state
+    from ..model.aero import paper_coefficients, stall_blend, stall_coefficients
+    from ..model.dynamics import rk4_hold, wrap_angle
+    from ..scenario import load_scenario
+    from .plant import PlantSimulator, initial_state
+    from .simulate import simulate
+
+    short = {"simulation.duration": 0.02}
+    for name, law in (("S2_real", "lq"), ("S2", "lq"), ("S2_real", "trim")):
+        sc = load_scenario(name, {**short, "controller.law": law})
+        scenario_metrics(simulate(sc).record, sc)
+    sc = load_scenario("S2_real", short)
+    path = sc.reference_path()
+    refs = [path.sample(sc.simulation.tick_time(i)) for i in range(sc.simulation.control_steps + 1)]
+    rows = reference_rows(refs)
+    design = sc.controller_design(path)
+    for threads in (1, 2):
+        plants = [PlantSimulator(sc, initial_state(refs[0])) for _ in range(2)]
+        fly_flights(plants, [design.control_law(0.005)] * 2, [rows] * 2,
+                    sc.simulation.control_rate, threads=threads)
+    plant = PlantSimulator(sc, initial_state(refs[0]))          # the plant node's calls
+    law = design.control_law(0.005)                              # the controller node's
+    for n in range(2):
+        t = sc.simulation.tick_time(n)
+        command = law.step(t, plant.measure(n), refs[n])
+        plant.advance(t, command.thrust, command.moment)
+        plant.air_data(t), plant.wind_at(t), plant.disturbance_at(t)
+        plant.wind.stages(t, 1), plant.wind.deterministic(t)
+    plant.actuators.apply(1.0, 0.0)
+    model = sc.design_model()
+    model.forces(1.0, 0.1), model.force_derivatives(1.0, 0.1)
+    model.derivative(plant.state, 1.0, 0.0)
+    rk4_hold(model, plant.state, 0.0, 1.0, 0.0, None, 1e-3, 1)
+    incremental_state(plant.state, refs[0])
+    wrap_angle(math.pi), stall_blend(0.1, 0.2, 50.0)
+    coef = sc.aircraft.aero.per_radian()
+    paper_coefficients(0.1, coef), stall_coefficients(0.1, (coef, 0.2, 50.0, 0.25))
