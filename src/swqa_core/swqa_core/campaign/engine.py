@@ -22,16 +22,16 @@ nor on the threads.
 """
 
 import os
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..analysis.metrics import REF_FIELDS, flight_metrics, scenario_metrics
 from ..batch import stack
 from ..control.factory import make_controller
-from ..design.reference import ReferenceSample
+from ..control.lq_bj import REFERENCE
 from ..errors import SwqaError
-from ..sim.closed_loop import fly_flights as fly_compiled, reference_rows
+from ..sim.closed_loop import fly_flights as fly_compiled
 from ..sim.plant import PlantSimulator, initial_state
 from ..sim.simulate import flight_record, reference_samples, simulate
 
@@ -108,9 +108,9 @@ class DesignCache:
         refs = self.references(scenario)
         key = id(refs)
         if key not in self._columns:
-            self._columns[key] = (refs, {f.name: np.array([getattr(r, f.name) for r in refs])
-                                         for f in fields(ReferenceSample)},
-                                  reference_rows(refs))
+            columns = self.path(scenario).tick_columns(scenario.simulation)
+            self._columns[key] = (refs, columns,
+                                  np.column_stack([columns[name] for name in REFERENCE]))
         return self._columns[key]
 
     def law(self, scenario, design):

@@ -291,6 +291,16 @@ class ControlLaw(Controller):
         """Filter state x^ = 0, no interval seen yet."""
         self.state[0] = np.zeros((), dtype=LAW_STATE)
 
+    def copy(self):
+        """A reset law of the same design (its own record: changing one's gain leaves
+        the other's)."""
+        out = object.__new__(ControlLaw)
+        out.__dict__.update(self.__dict__)
+        out.record = self.record.copy()
+        out.state = np.zeros(1, dtype=LAW_STATE)
+        out._out = np.empty(COMMAND_SIZE)
+        return out
+
     def step(self, t, state, ref):
         """LQCommand for the measured ``state`` at time ``t`` [s] against ReferenceSample
         ``ref``."""

@@ -86,16 +86,22 @@ class ControllerDesign:
     bj_filter: object = None
     config: DesignConfig = field(default_factory=DesignConfig)
     filter_config: FilterConfig = field(default_factory=FilterConfig)
+    # The law of each control period (its filter discretized once): control_law copies it.
+    _laws: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
     def gain(self):
         return self.design.gain
 
     def control_law(self, control_period):
-        """A fresh ControlLaw stepper (filter state zero) with this design."""
-        return ControlLaw(self.gain, control_period,
-                          self.bj_filter if self.filter_config.enabled else None,
-                          self.filter_config.frame_switch)
+        """A fresh ControlLaw stepper (filter state zero) with this design (the filter's
+        discretization at ``control_period`` computed on the first call)."""
+        if control_period not in self._laws:
+            self._laws[control_period] = ControlLaw(
+                self.gain, control_period,
+                self.bj_filter if self.filter_config.enabled else None,
+                self.filter_config.frame_switch)
+        return self._laws[control_period].copy()
 
 
 def design_controller(path, config=DesignConfig(), filter_config=FilterConfig(), enforce=True):

@@ -2,7 +2,9 @@
 
 All angles in radians, earth axes with Z down. ``ReferencePath.sample(t)`` returns one
 ``ReferenceSample``: a pure function of t, so the offline simulation and the reference
-node publish identical numbers.
+node publish identical numbers. ``ReferencePath.tick_samples(simulation)`` are the
+samples of a tick clock's ticks, computed once per path and clock (and ``tick_columns``
+the same as arrays): what every flight of the path on that clock reads.
 """
 
 import math
@@ -95,6 +97,7 @@ class ReferencePath:
         self._frame_angles = [self._theta_bar(tk) for tk in self.partition]
         self._cell = config.t_N / 1000.0
         self._grid = None
+        self._ticks = {}          # (control rate, control steps): (samples, columns)
 
     def _positions(self):
         """Cumulative positions on a grid of 1000 cells, refined by one quadrature of a
@@ -191,6 +194,30 @@ class ReferencePath:
     def frame_angle(self, k):
         """Theta-bar_k = Theta-bar(t_k) [rad] (reading 6 of the notes)."""
         return self._frame_angles[k]
+
+    # -- the samples of a tick clock --------------------------------------------------
+    def tick_samples(self, simulation):
+        """The ReferenceSample of each tick t_0..t_n of SimulationConfig ``simulation``
+        (t_i = ``simulation.tick_time(i)``), a tuple; computed on first use per clock."""
+        return self._on_ticks(simulation)[0]
+
+    def tick_columns(self, simulation):
+        """{field: (n+1,) read-only float array} of ``tick_samples`` for every
+        ReferenceSample field."""
+        return self._on_ticks(simulation)[1]
+
+    def _on_ticks(self, simulation):
+        key = (simulation.control_rate, simulation.control_steps)
+        if key not in self._ticks:
+            samples = tuple(self.sample(simulation.tick_time(i))
+                            for i in range(simulation.control_steps + 1))
+            columns = {}
+            for name in ReferenceSample.__dataclass_fields__:
+                column = np.array([getattr(r, name) for r in samples])
+                column.flags.writeable = False
+                columns[name] = column
+            self._ticks[key] = (samples, columns)
+        return self._ticks[key]
 
     # -- one sample -----------------------------------------------------------------
     def sample(self, t):

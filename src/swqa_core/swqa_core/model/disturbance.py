@@ -8,7 +8,10 @@ Profiles (``type``):
   sine      d = amplitude * sin(2 pi frequency t + phase)
 A negative amplitude flips the sign (e.g. the sign-flipped (V.6)). Keys that a profile
 does not use keep their defaults and are ignored. The formula is the kernel
-``disturbance(record, t)`` of a ``DISTURBANCE`` record (swqa_core.jit).
+``disturbance(record, t)`` of a ``DISTURBANCE`` record (swqa_core.jit): the amplitude
+times the profile's shape w(t) (``disturbance_shape``), which depends on t and the
+profile only, so flights that differ in the amplitude alone share it (``shape_row``
+gives the shapes one control period's RK4 stages use).
 """
 
 import math
@@ -20,7 +23,7 @@ from ..jit import kernel
 from ..schema import param
 
 __all__ = ["DisturbanceConfig", "Disturbance", "DISTURBANCE_TYPES", "DISTURBANCE",
-           "disturbance"]
+           "disturbance", "disturbance_shape", "shape_row", "shape_key"]
 
 DISTURBANCE_TYPES = ("none", "paper", "step", "sine")
 NONE, PAPER, STEP, SINE = 0, 1, 2, 3     # DISTURBANCE["type"]: the index in DISTURBANCE_TYPES
@@ -44,18 +47,48 @@ class DisturbanceConfig:
 
 
 @kernel
-def disturbance(record, t):
-    """(dx, dz) [m/s^2] at ``t`` [s] of the DISTURBANCE ``record`` (module docstring)."""
+def disturbance_shape(record, t):
+    """The shape w(t) [-] of the DISTURBANCE ``record``'s profile at ``t`` [s] (0 for
+    none): d = amplitude w."""
     kind = record["type"]
     if kind == PAPER:
-        w = math.sin(1.1 * math.pi * math.sin(math.pi * t / record["t_N"]) + 1.0)
-    elif kind == STEP:
-        w = 1.0 if t >= record["start"] else 0.0
-    elif kind == SINE:
-        w = math.sin(2.0 * math.pi * record["frequency"] * t + record["phase"])
-    else:
+        return math.sin(1.1 * math.pi * math.sin(math.pi * t / record["t_N"]) + 1.0)
+    if kind == STEP:
+        return 1.0 if t >= record["start"] else 0.0
+    if kind == SINE:
+        return math.sin(2.0 * math.pi * record["frequency"] * t + record["phase"])
+    return 0.0
+
+
+@kernel
+def disturbance(record, t):
+    """(dx, dz) [m/s^2] at ``t`` [s] of the DISTURBANCE ``record`` (module docstring)."""
+    if record["type"] == NONE:
         return 0.0, 0.0
+    w = disturbance_shape(record, t)
     return record["amplitude"][0] * w, record["amplitude"][1] * w
+
+
+@kernel
+def shape_row(record, t, step, out):
+    """The shapes w of the RK4 stages of one control period from ``t`` [s] into ``out``
+    (1 + 2 count,) for ``count`` steps of ``step`` [s]: w(t), then for each step i,
+    at t_i + step/2 and t_i + step with t_i = t + i step (the end of a step is the
+    start of the next)."""
+    half = 0.5 * step
+    out[0] = disturbance_shape(record, t)
+    for i in range((out.shape[0] - 1) // 2):
+        ti = t + i * step
+        out[1 + 2 * i] = disturbance_shape(record, ti + half)
+        out[2 + 2 * i] = disturbance_shape(record, ti + step)
+
+
+def shape_key(record):
+    """What the shape of a DISTURBANCE record depends on (its profile's fields but the
+    amplitude): flights with equal keys share their shapes."""
+    r = record[0] if record.ndim else record
+    return (int(r["type"]), float(r["t_N"]), float(r["start"]), float(r["frequency"]),
+            float(r["phase"]))
 
 
 @kernel

@@ -54,6 +54,17 @@ class BlockNormals:
         self._next = need
         return np.concatenate([rest, self._array[:need]]) if len(rest) else self._array[:need]
 
+    def take_into(self, out):
+        """The next len(out) values into the float array ``out``."""
+        count = len(out)
+        start = self._next
+        have = min(count, len(self._array) - start)
+        out[:have] = self._array[start:start + have]
+        self._next = start + have
+        if have < count:                  # the rest drawn into ``out`` at once
+            self._rng.standard_normal(out=out[have:])
+            self._array, self._next = np.empty(0), 0
+
     def take(self, count):
         """The next ``count`` values, a list of floats."""
         return self.take_array(count).tolist()

@@ -28,6 +28,7 @@ from .. import jit
 from ..control.lq_bj import COMMAND_SIZE, REFERENCE, control_step
 from ..jit import kernel
 from ..model.actuators import limit
+from ..model.disturbance import NONE, shape_key, shape_row
 from ..model.dynamics import air_data
 from ..model.sensors import measure
 from ..model.wind import wind_at
@@ -62,7 +63,7 @@ class FlownFlights(NamedTuple):
 
 @kernel
 def fly_flight(plant, body, actuators, turbulence, line, turbulence_normals, noise_normals,
-               law, law_state, references, control_rate, states, series, details):
+               shapes, law, law_state, references, control_rate, states, series, details):
     """Fly one flight from tick 0 (module docstring).
 
     Parameters
@@ -71,6 +72,8 @@ def fly_flight(plant, body, actuators, turbulence, line, turbulence_normals, noi
         (TURBULENCE), line (d + 1, 6): its states at tick 0, updated.
     turbulence_normals : (3 substeps n,) the turbulence's normals (empty without it).
     noise_normals : (6 (n + 1),) the sensor noise's normals (empty without noise).
+    shapes : (n, 1 + 2 substeps) the disturbance's shapes of each period (``shape_table``;
+        unused without a disturbance).
     law : LAW record; law_state : LAW_STATE record at its reset, updated.
     references : (n + 1, 9) the REFERENCE rows of the ticks.
     control_rate : float, Hz.
@@ -105,7 +108,8 @@ def fly_flight(plant, body, actuators, turbulence, line, turbulence_normals, noi
             report[:] = 0.0
         else:
             advance_period(plant, body, actuators, turbulence, t, command[0], command[1],
-                           turbulence_normals[per_period * i:per_period * (i + 1)], report)
+                           turbulence_normals[per_period * i:per_period * (i + 1)], shapes[i],
+                           report)
             if i == 0:
                 series[0, _ACTUAL] = report[0]
             series[i + 1, _ACTUAL] = report[5]
@@ -123,24 +127,32 @@ def fly_flight(plant, body, actuators, turbulence, line, turbulence_normals, noi
 
 @kernel
 def _fly_serial(plants, bodies, actuators, turbulence, lines, turbulence_normals,
-                noise_normals, laws, law_index, law_states, references, reference_index,
-                control_rate, states, series, details):
+                noise_normals, shapes, shape_index, laws, law_index, law_states, references,
+                reference_index, control_rate, states, series, details):
     for f in range(plants.shape[0]):
         fly_flight(plants[f], bodies[f], actuators[f], turbulence[f], lines[f],
-                   turbulence_normals[f], noise_normals[f], laws[law_index[f]],
-                   law_states[f], references[reference_index[f]], control_rate, states[f],
-                   series[f], details[f])
+                   turbulence_normals[f], noise_normals[f], shapes[shape_index[f]],
+                   laws[law_index[f]], law_states[f], references[reference_index[f]],
+                   control_rate, states[f], series[f], details[f])
 
 
 @kernel(parallel=True)
 def _fly_parallel(plants, bodies, actuators, turbulence, lines, turbulence_normals,
-                  noise_normals, laws, law_index, law_states, references, reference_index,
-                  control_rate, states, series, details):
+                  noise_normals, shapes, shape_index, laws, law_index, law_states, references,
+                  reference_index, control_rate, states, series, details):
     for f in jit.prange(plants.shape[0]):
         fly_flight(plants[f], bodies[f], actuators[f], turbulence[f], lines[f],
-                   turbulence_normals[f], noise_normals[f], laws[law_index[f]],
-                   law_states[f], references[reference_index[f]], control_rate, states[f],
-                   series[f], details[f])
+                   turbulence_normals[f], noise_normals[f], shapes[shape_index[f]],
+                   laws[law_index[f]], law_states[f], references[reference_index[f]],
+                   control_rate, states[f], series[f], details[f])
+
+
+@kernel
+def shape_table(disturbances, control_rate, step, out):
+    """The ``shape_row`` of each period k, from t_k = k / control_rate, of the
+    disturbance ``disturbances[0]`` into ``out`` (n, 1 + 2 substeps)."""
+    for k in range(out.shape[0]):
+        shape_row(disturbances[0], k / control_rate, step, out[k])
 
 
 _parallel_lock = threading.Lock()     # numba's threading layers: one parallel call at a time
@@ -163,12 +175,36 @@ def _table(objects):
     return unique, index
 
 
-def _rows(arrays):
-    """(F, max length) float array of 1-D arrays, zero-padded."""
-    out = np.zeros((len(arrays), max((len(a) for a in arrays), default=0)))
+def _records(arrays):
+    """(F,) structured array of F (1,) ones of one dtype (assigned one by one:
+    np.concatenate promotes structured dtypes field by field, 50 times slower)."""
+    out = np.empty(len(arrays), dtype=arrays[0].dtype)
     for k, a in enumerate(arrays):
-        out[k, :len(a)] = a
+        out[k] = a[0]
     return out
+
+
+def _shapes(records, control_rate, periods, substeps):
+    """(shape tables (S, n, 1 + 2 substeps), index (F,)): the disturbance shapes of the
+    distinct profiles of the flights' PLANT ``records`` (``shape_key``), each computed
+    once."""
+    keys, index = {}, np.zeros(len(records), dtype=np.int64)
+    first = []
+    for k in range(len(records)):
+        d = records[k]["disturbance"]
+        if int(d["type"]) == NONE:
+            continue
+        key = shape_key(d)
+        if key not in keys:
+            keys[key] = len(first)
+            first.append(k)
+        index[k] = keys[key]
+    out = np.zeros((max(len(first), 1), periods, 1 + 2 * substeps))
+    step = float(records[0]["step"])
+    for j, k in enumerate(first):
+        shape_table(np.ascontiguousarray(records[k:k + 1]["disturbance"]),
+                    float(control_rate), step, out[j])
+    return out, index
 
 
 def fly_flights(plants, laws, references, control_rate, details=False, threads=1,
@@ -195,18 +231,27 @@ def fly_flights(plants, laws, references, control_rate, details=False, threads=1
     """
     count = len(plants)
     periods = references[0].shape[0] - 1
-    draws = [p.draws(periods) for p in plants]
+    substeps = int(plants[0].record[0]["substeps"])
     laws, law_index = _table(laws)
     tables, reference_index = _table(references)
-    args = (np.concatenate([p.record for p in plants]),
-            np.stack([p.body for p in plants]),
-            np.concatenate([p.actuator_dynamics.state for p in plants]),
-            np.concatenate([p.turbulence for p in plants]),
-            np.stack([p.sensors.line for p in plants]),
-            _rows([d[0] for d in draws]), _rows([d[1] for d in draws]),
-            np.concatenate([law.record for law in laws]), law_index,
-            np.concatenate([laws[k].state for k in law_index]),
-            np.stack(tables), reference_index, float(control_rate))
+    records = _records([p.record for p in plants])
+    shapes, shape_index = _shapes(records, control_rate, periods, substeps)
+    turbulent = [p.wind is not None and p.wind.turbulence is not None for p in plants]
+    noisy = [p.sensors.normals is not None for p in plants]
+    turbulence_normals = np.zeros((count, 3 * substeps * periods if any(turbulent) else 0))
+    noise_normals = np.zeros((count, 6 * (periods + 1) if any(noisy) else 0))
+    for k, p in enumerate(plants):
+        if turbulent[k]:
+            p.wind.turbulence.normals.take_into(turbulence_normals[k])
+        if noisy[k]:
+            p.sensors.normals.take_into(noise_normals[k])
+    args = (records, np.stack([p.body for p in plants]),
+            _records([p.actuator_dynamics.state for p in plants]),
+            _records([p.turbulence for p in plants]),
+            np.stack([p.sensors.line for p in plants]), turbulence_normals, noise_normals,
+            shapes, shape_index, _records([law.record for law in laws]), law_index,
+            _records([laws[k].state for k in law_index]), np.stack(tables), reference_index,
+            float(control_rate))
     ticks = periods + 1
     states = np.empty((count, ticks, 6))
     series = np.zeros((count, ticks, len(SERIES_COLUMNS)))
@@ -231,7 +276,7 @@ def fly_flights(plants, laws, references, control_rate, details=False, threads=1
             plant.turbulence[0] = args[3][k]
             plant.sensors.line[:] = args[4][k]
             plant.sensors.tick = ticks
-            law.state[0] = args[9][k]
+            law.state[0] = args[11][k]
     return FlownFlights(states, series, kept if details else None)
 
 

@@ -23,7 +23,7 @@ import numpy as np
 
 from ..jit import kernel
 from ..model.actuators import ACTUATORS, ActuatorDynamics, hold
-from ..model.disturbance import DISTURBANCE, NONE, Disturbance, disturbance
+from ..model.disturbance import DISTURBANCE, NONE, Disturbance, shape_row
 from ..model.dynamics import AIRFRAME, FORCING, rk4_period
 from ..model.sensors import SENSORS, Sensors
 from ..model.wind import TURBULENCE, WIND, Wind, wind_stages
@@ -75,11 +75,13 @@ class PeriodReport(NamedTuple):
 
 # -- the kernels of one period ----------------------------------------------------------
 @kernel
-def advance_period(plant, y, actuators, turbulence, t, thrust, moment, normals, report):
+def advance_period(plant, y, actuators, turbulence, t, thrust, moment, normals, shapes,
+                   report):
     """Hold the command (thrust [N], moment [N m]) asked at ``t`` [s] over one control
     period: the actuators' limits and rates (``hold``), the wind at the RK4 stages
     (``wind_stages``, advancing the turbulence with ``normals``, 3 per step), the
-    disturbance at the stages, then ``rk4_period`` with the lags.
+    disturbance at the stages (amplitude times ``shapes``, the period's ``shape_row``),
+    then ``rk4_period`` with the lags.
 
     Parameters
     ----------
@@ -89,6 +91,8 @@ def advance_period(plant, y, actuators, turbulence, t, thrust, moment, normals, 
     actuators : ACTUATOR_STATE record, updated.
     turbulence : TURBULENCE record, updated when the wind is turbulent.
     normals : (3 substeps,) float array (unused without turbulence).
+    shapes : (1 + 2 substeps,) float array: the disturbance's shapes at the stages
+        (unused without a disturbance).
     report : (11,) float array: the REPORT of the period, written.
     """
     act = plant["actuators"]
@@ -100,14 +104,12 @@ def advance_period(plant, y, actuators, turbulence, t, thrust, moment, normals, 
         wind_stages(plant["wind"], turbulence, t, h, normals, forcing[:, 6:])
     d = plant["disturbance"]
     if d["type"] != NONE:
-        half = 0.5 * h
-        end_x, end_z = disturbance(d, t)
+        ax, az = d["amplitude"][0], d["amplitude"][1]
         for i in range(count):
-            ti = t + i * h
-            forcing[i, 0], forcing[i, 1] = end_x, end_z
-            forcing[i, 2], forcing[i, 3] = disturbance(d, ti + half)
-            end_x, end_z = disturbance(d, ti + h)
-            forcing[i, 4], forcing[i, 5] = end_x, end_z
+            w0, wm, w1 = shapes[2 * i], shapes[2 * i + 1], shapes[2 * i + 2]
+            forcing[i, 0], forcing[i, 1] = ax * w0, az * w0
+            forcing[i, 2], forcing[i, 3] = ax * wm, az * wm
+            forcing[i, 4], forcing[i, 5] = ax * w1, az * w1
     lagged = act["lagged"]
     if lagged:              # an instantaneous channel starts at its held value
         y[6] = actuators["actual"][0] if act["thrust_lag"] else actuators["held"][0]
@@ -128,8 +130,12 @@ def advance_period(plant, y, actuators, turbulence, t, thrust, moment, normals, 
 
 
 @kernel
-def _advance_period(plants, y, actuators, turbulence, t, thrust, moment, normals, report):
-    advance_period(plants[0], y, actuators[0], turbulence[0], t, thrust, moment, normals,
+def _advance_period(plants, y, actuators, turbulence, t, thrust, moment, normals, shapes,
+                    report):
+    plant = plants[0]
+    if plant["disturbance"]["type"] != NONE:
+        shape_row(plant["disturbance"], t, plant["step"], shapes)
+    advance_period(plant, y, actuators[0], turbulence[0], t, thrust, moment, normals, shapes,
                    report)
 
 
@@ -164,6 +170,7 @@ class PlantSimulator:
             self.actuator_dynamics.record[0], self.sensors.record[0], self.step,
             self.substeps, self.wind is not None)], dtype=PLANT)
         self._report = np.zeros(len(REPORT))
+        self._shapes = np.zeros(1 + 2 * self.substeps)
 
     @property
     def state(self):
@@ -203,7 +210,7 @@ class PlantSimulator:
                    else _NO_NORMALS)
         _advance_period(self.record, self.body, self.actuator_dynamics.state,
                         self.turbulence, float(t), float(thrust), float(moment), normals,
-                        self._report)
+                        self._shapes, self._report)
         return PeriodReport.from_values(self._report.tolist())
 
     def draws(self, periods):

@@ -18,8 +18,8 @@ import numpy as np
 
 from ..analysis.metrics import REF_FIELDS, FlightRecord
 from ..control.factory import make_controller
-from ..control.lq_bj import LQ, OPEN_LOOP, command_of
-from .closed_loop import DETAIL_COLUMNS, SERIES_COLUMNS, fly_flights, reference_rows
+from ..control.lq_bj import LQ, OPEN_LOOP, REFERENCE, command_of
+from .closed_loop import DETAIL_COLUMNS, SERIES_COLUMNS, fly_flights
 from .plant import PeriodReport, PlantSimulator, initial_state
 
 __all__ = ["simulate", "fly", "reference_samples", "SimulationResult", "flight_record",
@@ -51,12 +51,14 @@ def simulate(scenario, design=None, path=None, law=None, model=None):
         law = make_controller(scenario, 1.0 / sim.control_rate, design=design)
     refs = reference_samples(path, sim)
     plant = PlantSimulator(scenario, initial_state(refs[0]), model)
-    return fly(plant, law, refs, sim, modelled=not scenario.actuators.ideal)
+    return fly(plant, law, refs, sim, modelled=not scenario.actuators.ideal,
+               columns=path.tick_columns(sim))
 
 
 def reference_samples(path, simulation):
-    """The ReferenceSample of each tick t_0..t_n of ``simulation`` on ``path``."""
-    return [path.sample(simulation.tick_time(i)) for i in range(simulation.control_steps + 1)]
+    """The ReferenceSample of each tick t_0..t_n of ``simulation`` on ``path`` (a tuple,
+    computed once per path and clock: ReferencePath.tick_samples)."""
+    return path.tick_samples(simulation)
 
 
 def compiled_law(law):
@@ -70,7 +72,7 @@ def compiled_law(law):
     return None
 
 
-def fly(plant, law, refs, simulation, modelled):
+def fly(plant, law, refs, simulation, modelled, columns=None):
     """The closed loop: at each tick the law answers the measured state, the plant holds
     the answer over the period (the order of the plant node's calls). Returns the
     SimulationResult.
@@ -81,13 +83,17 @@ def fly(plant, law, refs, simulation, modelled):
     refs : ReferenceSample per tick (``reference_samples``).
     simulation : SimulationConfig (the tick clock).
     modelled : bool, record the commanded and the actual thrust (actuators not ideal).
+    columns : None, or {field: (n+1,) array} of ``refs`` (ReferencePath.tick_columns):
+        the record's reference series, computed from ``refs`` otherwise.
 
     A compiled law flies in one kernel call (module docstring); the plant and the law
     end in the state of the flight's end either way.
     """
+    if columns is None:
+        columns = {f: np.array([getattr(r, f) for r in refs]) for f in REF_FIELDS}
     kind = compiled_law(law)
     if kind is not None:
-        return _fly_compiled(plant, law, kind, refs, simulation, modelled)
+        return _fly_compiled(plant, law, kind, refs, columns, simulation, modelled)
     n = simulation.control_steps
     states, measured, outputs, thrusts, moments, periods = [], [], [], [], [], []
     winds, alphas, commanded, actual, limited = [], [], [], [], []
@@ -115,7 +121,7 @@ def fly(plant, law, refs, simulation, modelled):
         moments.append(moment)
     record = FlightRecord(
         t=_tick_times(simulation), state=np.array(states),
-        ref={f: np.array([getattr(r, f) for r in refs]) for f in REF_FIELDS},
+        ref={f: columns[f] for f in REF_FIELDS},
         thrust=np.array(thrusts), moment=np.array(moments),
         wind=np.array(winds) if plant.wind is not None else None,
         commanded_thrust=np.array(commanded) if modelled else None,
@@ -148,13 +154,14 @@ def flight_record(flown, t, ref, windy, modelled, flight=None):
         actual_thrust=column("actual_thrust") if modelled else None, alpha=column("alpha"))
 
 
-def _fly_compiled(plant, law, kind, refs, simulation, modelled):
+def _fly_compiled(plant, law, kind, refs, columns, simulation, modelled):
     n = simulation.control_steps
-    flown = fly_flights([plant], [law], [reference_rows(refs)], simulation.control_rate,
-                        details=True, write_back=True)
+    rows = np.column_stack([columns[name] for name in REFERENCE])
+    flown = fly_flights([plant], [law], [rows], simulation.control_rate, details=True,
+                        write_back=True)
     record = flight_record(flown, _tick_times(simulation),
-                           {f: np.array([getattr(r, f) for r in refs]) for f in REF_FIELDS},
-                           plant.wind is not None, modelled, flight=0)
+                           {f: columns[f] for f in REF_FIELDS}, plant.wind is not None,
+                           modelled, flight=0)
     details = flown.details[0]
     columns = dict(zip([name for name, _ in DETAIL_COLUMNS],
                        np.split(details, np.cumsum([size for _, size in DETAIL_COLUMNS])[:-1],
