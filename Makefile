@@ -21,6 +21,9 @@ build: $(STAMP)
 	@mkdir -p log; $(ENV) colcon build --symlink-install --event-handlers console_cohesion- summary+ \
 	    > log/colcon-build.txt 2>&1 || { mkdir -p log; cat log/colcon-build.txt; exit 1; }
 	@tail -n 1 log/colcon-build.txt
+	@# Compile the kernels into their on-disk cache now (or load them: a second run with
+	@# nothing changed takes a second), so that no node or test compiles at start-up.
+	@$(ENV) python -m swqa_core.jit --if-needed
 
 # The main job: the paper's take-off (S2) through the ROS graph, recorded, summarised.
 demo: setup

@@ -160,25 +160,48 @@ def examples(tmp_path_factory):
     return run_examples(tmp_path_factory.mktemp("examples"))
 
 
+def _single_runs(directory):
+    """{flight: (scenario, metrics of its single offline run)} of every flight of a
+    campaign directory: ``simulate`` of the flight's resolved scenario, its path and
+    design made from that scenario (once per distinct value of the keys they depend on,
+    as simulate would make them), then ``scenario_metrics``."""
+    spec, _, plan = CampaignDirectory(directory).open()
+    designs, out = {}, {}
+    for k in range(plan.total):
+        sc = campaign_flight_scenario(directory, k)
+        key = (sc.design, sc.path, sc.filter)
+        if key not in designs:
+            path = sc.reference_path()
+            designs[key] = (path, sc.controller_design(path))
+        path, design = designs[key]
+        out[k] = (sc, scenario_metrics(simulate(sc, path=path, design=design).record, sc))
+    return out
+
+
 @pytest.mark.parametrize("name", EXAMPLES)
-def test_each_flight_equals_its_single_offline_run(examples, name):
+def test_every_flight_equals_its_single_offline_run(examples, name):
+    """Every row of the campaign, all flights, against the flight flown alone: each
+    metric to 1e-9 (relative to max(1, |value|)), the failure reason, the seed."""
     directory = examples[name][0]
     rows = CampaignDirectory(directory).table().to_pylist()
-    margins = [r["no_fall_altitude_margin"] for r in rows]
-    sample = sorted({0, 1, len(rows) - 1, int(np.argmin(margins))})
-    for k in sample:
-        sc = campaign_flight_scenario(directory, k)
-        metrics = scenario_metrics(simulate(sc).record, sc)
-        row = rows[k]
-        assert row["flight"] == k and row["seed"] == sc.simulation.seed
+    single = _single_runs(directory)
+    assert [r["flight"] for r in rows] == list(range(len(single)))
+    worst = 0.0
+    for row in rows:
+        k = row["flight"]
+        sc, metrics = single[k]
+        assert row["seed"] == sc.simulation.seed
         for key in METRICS:
             if key not in metrics:
-                assert row[key] is None or math.isnan(row[key]), key
+                assert row[key] is None or math.isnan(row[key]), (k, key)
             elif key == "no_fall":
-                assert row[key] == metrics[key]
+                assert row[key] == metrics[key], k
             else:
-                assert row[key] == pytest.approx(metrics[key], rel=1e-9, abs=1e-9), (k, key)
-        assert row["failure"].startswith("fell") != metrics["no_fall"]
+                error = abs(row[key] - metrics[key]) / max(1.0, abs(metrics[key]))
+                assert error <= 1e-9, (k, key, row[key], metrics[key])
+                worst = max(worst, error)
+        assert row["failure"].startswith("fell") != metrics["no_fall"], k
+    print(f"{name}: {len(rows)} flights, largest relative difference {worst:.3g}")
 
 
 def test_campaign_flight_scenario_is_the_flight(examples):

@@ -3,7 +3,10 @@ sensors and seeds. Hand values are computed here from the printed formulas, not 
 functions under test."""
 
 import math
+import os
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -12,6 +15,8 @@ from scipy.signal import welch
 
 from swqa_core.analysis.docblocks import stale_blocks
 from swqa_core.analysis.metrics import scenario_metrics
+from swqa_core.control.base import Controller
+from swqa_core.control.factory import make_controller
 from swqa_core.model.aero import AeroConfig, stall_blend, stall_coefficients
 from swqa_core.model.dynamics import LongitudinalModel
 from swqa_core.model.noise import BlockNormals, random_stream
@@ -371,27 +376,42 @@ def _one_ulp_off(function, rng):
     return nudged
 
 
-@pytest.mark.parametrize("name", ["S1", "S2", "S3"])
-def test_another_libm_stays_within_the_tolerance(name, monkeypatch):
-    """A libm that rounds differently (each call 1 ulp off at random) and a LAPACK that
-    does (the design's matrices 4e-16 off) keep the flight within PAPER_FLIGHT_RTOL,
-    with room to spare (the tolerance is safe on any x86-64)."""
-    from swqa_core import batch
+def fly_with_another_libm(name, lapack):
+    """The deviation of flight ``name`` from its paper flight with every call of sin,
+    cos, exp, atan2 and hypot 1 ulp off at random, and with ``lapack`` the design's
+    matrices 4e-16 off too. Run it where the kernels run as the Python they are
+    (NUMBA_DISABLE_JIT=1): then they call the patched math module."""
     rng = np.random.default_rng(7)
     for fn in ("sin", "cos", "exp", "atan2", "hypot"):
-        nudged = _one_ulp_off(getattr(math, fn), rng)
-        monkeypatch.setattr(batch.SCALAR, fn, nudged)
-        monkeypatch.setattr(math, fn, nudged)
+        setattr(math, fn, _one_ulp_off(getattr(math, fn), rng))
     sc = load_scenario(name)
     design = sc.controller_design()
-    off = lambda a: a * (1.0 + 4e-16 * rng.standard_normal(a.shape))  # noqa: E731
-    object.__setattr__(design.design, "gain", off(design.gain))
-    for key, value in vars(design.bj_filter).items():
-        if isinstance(value, np.ndarray) and value.dtype == float:
-            object.__setattr__(design.bj_filter, key, off(value))
-    state = simulate(sc, design=design).record.state
-    deviation = deviation_from_paper_flight(name, state)
-    assert 0.0 < deviation <= PAPER_FLIGHT_RTOL / 10
+    if lapack:
+        off = lambda a: a * (1.0 + 4e-16 * rng.standard_normal(a.shape))  # noqa: E731
+        object.__setattr__(design.design, "gain", off(design.gain))
+        for key, value in vars(design.bj_filter).items():
+            if isinstance(value, np.ndarray) and value.dtype == float:
+                object.__setattr__(design.bj_filter, key, off(value))
+    return deviation_from_paper_flight(name, simulate(sc, design=design).record.state)
+
+
+@pytest.mark.parametrize("name", ["S1", "S2", "S3"])
+def test_another_libm_stays_within_the_tolerance(name):
+    """A libm that rounds differently (each call 1 ulp off at random), alone and with a
+    LAPACK that does (the design's matrices 4e-16 off), keeps the flight within
+    PAPER_FLIGHT_RTOL, with room to spare (the tolerance is safe on any x86-64). The
+    kernels run as Python in a process of their own (NUMBA_DISABLE_JIT=1), so that the
+    nudged functions are the ones they call; both deviations are nonzero."""
+    code = (f"import sys; sys.path.insert(0, {str(Path(__file__).parent)!r}); "
+            f"import test_models as t; "
+            f"print(t.fly_with_another_libm({name!r}, False), "
+            f"t.fly_with_another_libm({name!r}, True))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env={**os.environ, "NUMBA_DISABLE_JIT": "1"}, timeout=600)
+    assert out.returncode == 0, out.stderr[-3000:]
+    libm, both = (float(v) for v in out.stdout.split())
+    assert 0.0 < libm <= PAPER_FLIGHT_RTOL / 10
+    assert 0.0 < both <= PAPER_FLIGHT_RTOL / 10
 
 
 @pytest.mark.parametrize("name", ["S1", "S2", "S3"])
@@ -429,6 +449,40 @@ def test_the_plant_alone_replays_the_flight(flights):
         assert plant.measure(n) == tuple(res.measured[n])
         plant.advance(sc.simulation.tick_time(n), out.thrust, out.moment)
     assert plant.state == tuple(res.record.state[-1])
+
+
+class PerTick(Controller):
+    """A compiled law stepped from Python tick by tick, as the controller node steps it
+    (simulate then flies the loop tick by tick too, as the plant node calls the plant)."""
+
+    def __init__(self, law):
+        self.law, self.control_period = law, law.control_period
+
+    def reset(self):
+        self.law.reset()
+
+    def step(self, t, measured_state, ref):
+        return self.law.step(t, measured_state, ref)
+
+
+@pytest.mark.parametrize("name, law", [("S2_real", "lq"), ("S2", "lq"), ("S2_real", "trim"),
+                                       ("S2_sensors", "lq"), ("S2_gust", "lq")])
+def test_the_nodes_calls_fly_the_compiled_flight_bit_for_bit(name, law):
+    """The compiled closed loop of simulate and the per-tick calls of the nodes
+    (PlantSimulator.measure/advance, law.step) fly the same flight, bit for bit."""
+    sc = load_scenario(name, {"controller.law": law})
+    compiled = simulate(sc)
+    stepped = simulate(sc, law=PerTick(make_controller(sc)))
+    for field in ("state", "thrust", "moment", "wind", "commanded_thrust", "actual_thrust",
+                  "alpha"):
+        a, b = getattr(compiled.record, field), getattr(stepped.record, field)
+        assert (a is None) == (b is None), field
+        assert a is None or np.array_equal(a, b), field
+    assert np.array_equal(compiled.measured, stepped.measured)
+    assert np.array_equal(compiled.clipped, stepped.clipped)
+    assert [(c.thrust, c.moment, c.parts, c.phase) for c in compiled.outputs] == \
+        [(c.thrust, c.moment, c.parts, c.phase) for c in stepped.outputs]
+    assert list(compiled.periods) == list(stepped.periods)
 
 
 # -- docs ---------------------------------------------------------------------------

@@ -18,7 +18,7 @@ setup(
         ("share/" + package_name + "/config/scenarios", glob("../../config/scenarios/*.yaml")),
         ("share/" + package_name + "/config/campaigns", glob("../../config/campaigns/*.yaml")),
     ],
-    install_requires=["numpy", "scipy", "PyYAML"],
+    install_requires=["numpy", "scipy", "PyYAML", "numba"],
     zip_safe=True,
     maintainer="swqa_sil developers",
     maintainer_email="swqa-sil@example.com",

@@ -39,7 +39,7 @@ import time
 from pathlib import Path
 
 __all__ = ["kernel", "Kernel", "prange", "compiled", "cache_directory", "KERNEL_MODULES",
-           "kernel_digest", "warm_up"]
+           "kernel_digest", "source_digest", "warm_up"]
 
 # The modules that define kernels (relative to the package): their sources together
 # key the cache. tests/test_jit.py checks that every module using @kernel is listed.
@@ -129,12 +129,18 @@ def _module_name(path):
 
 @functools.lru_cache(maxsize=1)
 def kernel_digest():
-    """SHA-256 (hex) of the sources of this module (the compiler's options) and of
-    KERNEL_MODULES, in their order, and of numba's version: the key of the cache."""
-    import numba
-    digest = hashlib.sha256(numba.__version__.encode())
+    """The key of the cache: ``source_digest`` of this package."""
+    return source_digest(_PACKAGE)
+
+
+def source_digest(package):
+    """SHA-256 (hex) of numba's version and of the sources, in the package directory
+    ``package``, of this module (the compiler's options) and of KERNEL_MODULES, in
+    their order."""
+    from importlib.metadata import version
+    digest = hashlib.sha256(version("numba").encode())
     for module in ("jit.py",) + KERNEL_MODULES:
-        digest.update(module.encode() + b"\0" + (_PACKAGE / module).read_bytes())
+        digest.update(module.encode() + b"\0" + (Path(package) / module).read_bytes())
     return digest.hexdigest()
 
 
@@ -212,17 +218,29 @@ def warm_up():
     return time.perf_counter() - started
 
 
+_WARM = "warm"          # written into the cache directory once warm_up has run there
+
+
 def main(argv=None):
     import argparse
     parser = argparse.ArgumentParser(
         prog="python -m swqa_core.jit",
         description="Compile every kernel into the on-disk cache (or load it from there).")
-    parser.parse_args(argv)
+    parser.add_argument("--if-needed", action="store_true",
+                        help="do nothing if warm_up has filled the cache of these sources")
+    args = parser.parse_args(argv)
+    marker = cache_directory() / _WARM
+    if args.if_needed and marker.is_file():
+        print(f"swqa_core kernels: cached in {cache_directory()}")
+        return 0
     started = time.perf_counter()
     compiled()
-    elapsed = warm_up()
+    warm_up()
+    marker.parent.mkdir(parents=True, exist_ok=True)
+    marker.write_text("")
     print(f"swqa_core kernels: {time.perf_counter() - started:.1f} s to compile or load "
-          f"({elapsed:.1f} s flying), cache {cache_directory()}")
+          f"every kernel, cache {cache_directory()}")
+    return 0
 
 
 if __name__ == "__main__":

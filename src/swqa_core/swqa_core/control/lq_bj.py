@@ -14,7 +14,7 @@ The step is the kernel ``control_step`` (swqa_core.jit) of a ``LAW`` record (the
 matrices) and a ``LAW_STATE`` (x^, the frame angle of the last step), with the
 reference's REFERENCE columns: the controller node's ``law.step`` and the compiled closed
 loop of ``simulate`` and of a campaign (swqa_core.sim.closed_loop) all run it. The
-matrix products are summed term by term in a fixed order (``matvec``), the same in every
+matrix products are summed term by term in a fixed order (``dot``), the same in every
 caller.
 """
 
@@ -31,7 +31,7 @@ from .base import Command, Controller
 
 __all__ = ["ControlLaw", "LQCommand", "LQDetails", "ControlOutput", "incremental_state",
            "FRAME_SWITCH_POLICIES", "LAW", "LAW_STATE", "REFERENCE", "COMMAND",
-           "OPEN_LOOP", "LQ", "control_step", "matvec", "reference_row", "command_of"]
+           "OPEN_LOOP", "LQ", "control_step", "dot", "reference_row", "command_of"]
 
 FRAME_SWITCH_POLICIES = ("keep", "rotate")
 OPEN_LOOP, LQ = 0, 1                # LAW["kind"]: the trim law (u = 0), or (IV.1)
@@ -58,13 +58,13 @@ COMMAND_SIZE = 18
 
 
 @kernel
-def matvec(a, x, out):
-    """out = A x for A (m, n), x (n,): sum_k A[i, k] x[k] term by term, k = 0..n-1."""
-    for i in range(a.shape[0]):
-        acc = a[i, 0] * x[0]
-        for k in range(1, a.shape[1]):
-            acc = acc + a[i, k] * x[k]
-        out[i] = acc
+def dot(a, i, x):
+    """Row i of A times x: sum_k A[i, k] x[k], term by term, k = 0..n-1 (every product
+    A x of the laws is summed in this order, by every caller)."""
+    acc = a[i, 0] * x[0]
+    for k in range(1, a.shape[1]):
+        acc = acc + a[i, k] * x[k]
+    return acc
 
 
 @kernel
@@ -110,26 +110,20 @@ def control_step(law, state, measured, ref, out):
     state["framed"] = True
     x = out[6:12]
     incremental(measured, ref, x)
-    product = np.empty(2)
-    matvec(law["gain"], x, product)
-    out[2], out[3] = -product[0], -product[1]
+    gain = law["gain"]
+    out[2], out[3] = -dot(gain, 0, x), -dot(gain, 1, x)
+    used = out[12:18]
     for j in range(6):
-        out[12 + j] = xhat[j]
+        used[j] = xhat[j]
     if law["filtered"]:
-        y = np.empty(2)
-        y[0], y[1] = x[0], x[2]
-        cx = np.empty(2)
-        matvec(law["output"], xhat, cx)
-        cx[0], cx[1] = cx[0] - y[0], cx[1] - y[1]
-        rejection = np.empty(2)
-        matvec(law["h_left"], cx, rejection)
-        out[4], out[5] = rejection[0], rejection[1]
-        phi_x = np.empty(6)
-        matvec(law["phi"], out[12:18], phi_x)
-        gamma_y = np.empty(6)
-        matvec(law["gamma"], y, gamma_y)
+        y = (x[0], x[2])
+        c = law["output"]
+        e = (dot(c, 0, used) - y[0], dot(c, 1, used) - y[1])
+        h_left = law["h_left"]
+        out[4], out[5] = dot(h_left, 0, e), dot(h_left, 1, e)
+        phi, gamma = law["phi"], law["gamma"]
         for j in range(6):
-            xhat[j] = phi_x[j] + gamma_y[j]
+            xhat[j] = dot(phi, j, used) + dot(gamma, j, y)
     else:
         out[4], out[5] = 0.0, 0.0
     out[0] = ref[_THRUST] + (out[2] + out[4])

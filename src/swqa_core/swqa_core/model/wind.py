@@ -46,7 +46,7 @@ from .noise import BlockNormals, random_stream
 __all__ = ["WindConfig", "GustConfig", "DrydenConfig", "Wind", "DrydenTurbulence",
            "gust_shape", "dryden_state_space", "discretize_white_noise", "WHITE_NOISE_INTENSITY",
            "WIND", "DRYDEN", "TURBULENCE", "deterministic_wind", "wind_at", "wind_stages",
-           "turbulence_samples"]
+           "turbulence_step", "turbulence_samples"]
 
 # Unit white noise of the Dryden forms: one-sided PSD 1 per rad/s = intensity pi.
 WHITE_NOISE_INTENSITY = math.pi
@@ -164,27 +164,28 @@ def _discretized(L_u, L_w, airspeed, dt):
 
 # -- the formulas ----------------------------------------------------------------------
 @kernel
+def turbulence_step(dryden, state, n1, n2, n3):
+    """The sample (u, w) [m/s] held over the next step, then ``state`` (TURBULENCE)
+    advanced one step with the normals n1, n2, n3: x <- Phi x + chol(Q_d) n, y <- C x."""
+    p, q, c = dryden["phi"], dryden["noise_gain"], dryden["output"]
+    x, y = state["x"], state["y"]
+    u, w = y[0], y[1]
+    x1, x2, x3 = (p[0] * x[0] + q[0] * n1,
+                  p[1] * x[1] + p[2] * x[2] + q[1] * n2,
+                  p[3] * x[1] + p[4] * x[2] + q[2] * n2 + q[3] * n3)
+    x[0], x[1], x[2] = x1, x2, x3
+    y[0], y[1] = c[0] * x1, c[1] * x2 + c[2] * x3
+    return u, w
+
+
+@kernel
 def turbulence_samples(dryden, state, normals, out):
     """The next ``count`` = len(out) samples (u, w) [m/s] into ``out`` (count, 2), one per
     step, advancing ``state`` (TURBULENCE) by as many steps with the normals ``normals``
     (3 count,), three per step."""
-    p11, p22, p23, p32, p33 = (dryden["phi"][0], dryden["phi"][1], dryden["phi"][2],
-                               dryden["phi"][3], dryden["phi"][4])
-    l11, l22, l32, l33 = (dryden["noise_gain"][0], dryden["noise_gain"][1],
-                          dryden["noise_gain"][2], dryden["noise_gain"][3])
-    c1, c2, c3 = dryden["output"][0], dryden["output"][1], dryden["output"][2]
-    x1, x2, x3 = state["x"][0], state["x"][1], state["x"][2]
-    u, w = state["y"][0], state["y"][1]
     for k in range(out.shape[0]):
-        out[k, 0] = u
-        out[k, 1] = w
-        n1, n2, n3 = normals[3 * k], normals[3 * k + 1], normals[3 * k + 2]
-        x1, x2, x3 = (p11 * x1 + l11 * n1,
-                      p22 * x2 + p23 * x3 + l22 * n2,
-                      p32 * x2 + p33 * x3 + l32 * n2 + l33 * n3)
-        u, w = c1 * x1, c2 * x2 + c3 * x3
-    state["x"][0], state["x"][1], state["x"][2] = x1, x2, x3
-    state["y"][0], state["y"][1] = u, w
+        out[k, 0], out[k, 1] = turbulence_step(dryden, state, normals[3 * k],
+                                               normals[3 * k + 1], normals[3 * k + 2])
 
 
 @kernel
@@ -215,27 +216,30 @@ def wind_stages(wind, state, t0, step, normals, out):
     with the normals ``normals`` (3 count,; unused without turbulence). Over steps that
     no gust can reach (one step spare) the stages are the constant wind."""
     count = out.shape[0]
-    held = np.zeros((count, 2))
-    if wind["turbulent"]:
-        turbulence_samples(wind["dryden"], state, normals, held)
+    turbulent = wind["turbulent"]
     h = step
     start, length = wind["gust_start"], wind["gust_length"]
-    if not wind["gust"] or not (start <= t0 + (count + 1) * h and t0 - h <= start + length):
-        wx, wz = wind["constant"][0], wind["constant"][1]
-        for k in range(count):
-            u, w = held[k, 0], held[k, 1]
+    still = not wind["gust"] or not (start <= t0 + (count + 1) * h
+                                     and t0 - h <= start + length)
+    half = 0.5 * h
+    end_x, end_z = wind["constant"][0], wind["constant"][1]
+    if not still:
+        end_x, end_z = deterministic_wind(wind, t0)
+    for k in range(count):
+        u, w = 0.0, 0.0
+        if turbulent:
+            u, w = turbulence_step(wind["dryden"], state, normals[3 * k], normals[3 * k + 1],
+                                   normals[3 * k + 2])
+        if still:
+            wx, wz = wind["constant"][0], wind["constant"][1]
             out[k, 0], out[k, 1] = wx + u, wz + w
             out[k, 2], out[k, 3] = wx + u, wz + w
             out[k, 4], out[k, 5] = wx + u, wz + w
-        return
-    half = 0.5 * h
-    end_x, end_z = deterministic_wind(wind, t0)
-    for k in range(count):
+            continue
         t = t0 + k * h
         start_x, start_z = end_x, end_z
         middle_x, middle_z = deterministic_wind(wind, t + half)
         end_x, end_z = deterministic_wind(wind, t + h)
-        u, w = held[k, 0], held[k, 1]
         out[k, 0], out[k, 1] = start_x + u, start_z + w
         out[k, 2], out[k, 3] = middle_x + u, middle_z + w
         out[k, 4], out[k, 5] = end_x + u, end_z + w

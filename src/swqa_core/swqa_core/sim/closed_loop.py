@@ -89,6 +89,7 @@ def fly_flight(plant, body, actuators, turbulence, line, turbulence_normals, noi
     measured = np.empty(6)
     command = np.empty(COMMAND_SIZE)
     report = np.zeros(11)
+    forcing = np.zeros((plant["substeps"], 12))
     for i in range(ticks):
         t = i / control_rate
         for j in range(6):
@@ -109,7 +110,7 @@ def fly_flight(plant, body, actuators, turbulence, line, turbulence_normals, noi
         else:
             advance_period(plant, body, actuators, turbulence, t, command[0], command[1],
                            turbulence_normals[per_period * i:per_period * (i + 1)], shapes[i],
-                           report)
+                           forcing, report)
             if i == 0:
                 series[0, _ACTUAL] = report[0]
             series[i + 1, _ACTUAL] = report[5]
@@ -286,7 +287,6 @@ def warm_up():
     batch (serial and parallel), and the scalar calls of the nodes and of the design."""
     import math
 
-    from ..analysis.metrics import scenario_metrics
     from ..control.lq_bj import incremental_state
     from ..model.aero import paper_coefficients, stall_blend, stall_coefficients
     from ..model.dynamics import rk4_hold, wrap_angle
@@ -297,7 +297,10 @@ def warm_up():
     short = {"simulation.duration": 0.02}
     for name, law in (("S2_real", "lq"), ("S2", "lq"), ("S2_real", "trim")):
         sc = load_scenario(name, {**short, "controller.law": law})
-        scenario_metrics(simulate(sc).record, sc)
+        record = simulate(sc).record
+        sc.model().air_data(tuple(record.state[:, i] for i in range(6)),    # the metrics'
+                            (record.wind[:, 0], record.wind[:, 1]) if record.wind is not None
+                            else (0.0, 0.0))
     sc = load_scenario("S2_real", short)
     path = sc.reference_path()
     refs = [path.sample(sc.simulation.tick_time(i)) for i in range(sc.simulation.control_steps + 1)]

@@ -76,7 +76,7 @@ class PeriodReport(NamedTuple):
 # -- the kernels of one period ----------------------------------------------------------
 @kernel
 def advance_period(plant, y, actuators, turbulence, t, thrust, moment, normals, shapes,
-                   report):
+                   forcing, report):
     """Hold the command (thrust [N], moment [N m]) asked at ``t`` [s] over one control
     period: the actuators' limits and rates (``hold``), the wind at the RK4 stages
     (``wind_stages``, advancing the turbulence with ``normals``, 3 per step), the
@@ -93,13 +93,14 @@ def advance_period(plant, y, actuators, turbulence, t, thrust, moment, normals, 
     normals : (3 substeps,) float array (unused without turbulence).
     shapes : (1 + 2 substeps,) float array: the disturbance's shapes at the stages
         (unused without a disturbance).
+    forcing : (substeps, 12) float array, zeros at first: the stages' FORCING, written
+        (the columns of a model that is off stay zero: the caller's scratch).
     report : (11,) float array: the REPORT of the period, written.
     """
     act = plant["actuators"]
     f_h, m_h, f_clip, m_clip, f_rate, m_rate = hold(act, actuators, thrust, moment)
     count = plant["substeps"]
     h = plant["step"]
-    forcing = np.zeros((count, 12))
     if plant["windy"]:
         wind_stages(plant["wind"], turbulence, t, h, normals, forcing[:, 6:])
     d = plant["disturbance"]
@@ -131,12 +132,12 @@ def advance_period(plant, y, actuators, turbulence, t, thrust, moment, normals, 
 
 @kernel
 def _advance_period(plants, y, actuators, turbulence, t, thrust, moment, normals, shapes,
-                    report):
+                    forcing, report):
     plant = plants[0]
     if plant["disturbance"]["type"] != NONE:
         shape_row(plant["disturbance"], t, plant["step"], shapes)
     advance_period(plant, y, actuators[0], turbulence[0], t, thrust, moment, normals, shapes,
-                   report)
+                   forcing, report)
 
 
 class PlantSimulator:
@@ -171,6 +172,7 @@ class PlantSimulator:
             self.substeps, self.wind is not None)], dtype=PLANT)
         self._report = np.zeros(len(REPORT))
         self._shapes = np.zeros(1 + 2 * self.substeps)
+        self._forcing = np.zeros((self.substeps, len(FORCING)))
 
     @property
     def state(self):
@@ -210,7 +212,7 @@ class PlantSimulator:
                    else _NO_NORMALS)
         _advance_period(self.record, self.body, self.actuator_dynamics.state,
                         self.turbulence, float(t), float(thrust), float(moment), normals,
-                        self._shapes, self._report)
+                        self._shapes, self._forcing, self._report)
         return PeriodReport.from_values(self._report.tolist())
 
     def draws(self, periods):
