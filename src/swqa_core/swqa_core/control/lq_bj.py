@@ -140,6 +140,20 @@ def _incremental(state, ref, out):
     incremental(state, ref, out)
 
 
+_kernel_loaded = False
+
+
+def load_kernel(record):
+    """Once per process: one step of a law of the LAW ``record`` (1,) on scratch
+    arrays, so that ``control_step`` is loaded (or compiled) when a law is built, not at
+    its first step in a flight (a real-time controller would answer late)."""
+    global _kernel_loaded
+    if not _kernel_loaded:
+        _kernel_loaded = True
+        _control_step(record.copy(), np.zeros(1, dtype=LAW_STATE), np.zeros(6),
+                      np.zeros(len(REFERENCE)), np.empty(COMMAND_SIZE))
+
+
 def reference_row(ref):
     """The REFERENCE values of a ReferenceSample, a (9,) float array."""
     return np.array([ref.X, ref.Z, ref.X_dot, ref.Z_dot, ref.theta, ref.theta_rate,
@@ -260,6 +274,7 @@ class ControlLaw(Controller):
             law["h_left"] = bj_filter.h_left
         self.state = np.zeros(1, dtype=LAW_STATE)
         self._out = np.empty(COMMAND_SIZE)
+        load_kernel(self.record)
 
     @property
     def gain(self):

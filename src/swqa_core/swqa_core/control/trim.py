@@ -13,7 +13,7 @@ import numpy as np
 
 from .base import Controller
 from .lq_bj import (COMMAND_SIZE, LAW, LAW_STATE, OPEN_LOOP, _control_step, command_of,
-                    reference_row)
+                    load_kernel, reference_row)
 
 __all__ = ["TrimLaw"]
 
@@ -29,6 +29,7 @@ class TrimLaw(Controller):
         self.record[0]["kind"] = OPEN_LOOP
         self.state = np.zeros(1, dtype=LAW_STATE)
         self._out = np.empty(COMMAND_SIZE)
+        load_kernel(self.record)
 
     def reset(self):
         """Nothing to reset: the law has no state."""

@@ -265,7 +265,9 @@ class LongitudinalModel:
         out = object.__new__(cls)
         out.params = stack([m.params for m in models], "LongitudinalModel.params")
         out.aero = stack([m.aero for m in models], "LongitudinalModel.aero")
-        out.record = np.concatenate([m.record for m in models])
+        out.record = np.empty(len(models), dtype=AIRFRAME)
+        for k, m in enumerate(models):       # (np.concatenate promotes field by field)
+            out.record[k] = m.record[0]
         out.xp = ARRAY
         return out
 

@@ -20,6 +20,7 @@ depend on the other flights of its call.
 """
 
 import threading
+from concurrent.futures import ThreadPoolExecutor
 from typing import NamedTuple
 
 import numpy as np
@@ -37,7 +38,7 @@ from .plant import REPORT, advance_period
 __all__ = ["SERIES_COLUMNS", "DETAIL_COLUMNS", "FlownFlights", "fly_flight", "fly_flights",
            "reference_rows", "warm_up"]
 
-# The series of every tick (F, n+1, 8): the command as the actuators held it (the last
+# The series of every tick (8, F, n+1): the command as the actuators held it (the last
 # one: its limits only), the wind, the command as the law asked, the actual thrust the
 # body felt (sample 0: the first held command), alpha of the plant's air data, and
 # whether a limit acted over the period that starts at the tick (0 at the last tick).
@@ -53,8 +54,8 @@ _DETAILS = 6 + COMMAND_SIZE + len(REPORT)
 
 class FlownFlights(NamedTuple):
     """What ``fly_flights`` returns: ``states`` (F, n+1, 6) the true states of the ticks,
-    ``series`` (F, n+1, 8) of SERIES_COLUMNS, ``details`` (F, n+1, 35) of
-    DETAIL_COLUMNS or None."""
+    ``series`` (8, F, n+1) of SERIES_COLUMNS (each a contiguous (F, n+1) series),
+    ``details`` (F, n+1, 35) of DETAIL_COLUMNS or None."""
 
     states: np.ndarray
     series: np.ndarray
@@ -77,7 +78,7 @@ def fly_flight(plant, body, actuators, turbulence, line, turbulence_normals, noi
     law : LAW record; law_state : LAW_STATE record at its reset, updated.
     references : (n + 1, 9) the REFERENCE rows of the ticks.
     control_rate : float, Hz.
-    states : (n + 1, 6), series : (n + 1, 8), written; details : (n + 1, 35) written, or
+    states : (n + 1, 6), series : (8, n + 1), written; details : (n + 1, 35) written, or
         (0, 35) for none.
     """
     ticks = references.shape[0]
@@ -97,26 +98,26 @@ def fly_flight(plant, body, actuators, turbulence, line, turbulence_normals, noi
         wx, wz = 0.0, 0.0
         if windy:
             wx, wz = wind_at(plant["wind"], turbulence, t)
-        series[i, _WIND_X], series[i, _WIND_Z] = wx, wz
-        series[i, _ALPHA] = air_data(plant["airframe"], body[2], body[3], body[4], wx, wz)[2]
+        series[_WIND_X, i], series[_WIND_Z, i] = wx, wz
+        series[_ALPHA, i] = air_data(plant["airframe"], body[2], body[3], body[4], wx, wz)[2]
         noise = noise_normals[6 * i:6 * i + 6] if noisy else noise_normals
         measure(plant["sensors"], line, i, body[:6], noise, measured)
         control_step(law, law_state, measured, references[i], command)
-        series[i, _COMMANDED] = command[0]
+        series[_COMMANDED, i] = command[0]
         if i == n:
             thrust, moment, _ = limit(plant["actuators"], command[0], command[1])
-            series[i, _LIMITED] = 0.0
+            series[_LIMITED, i] = 0.0
             report[:] = 0.0
         else:
             advance_period(plant, body, actuators, turbulence, t, command[0], command[1],
                            turbulence_normals[per_period * i:per_period * (i + 1)], shapes[i],
                            forcing, report)
             if i == 0:
-                series[0, _ACTUAL] = report[0]
-            series[i + 1, _ACTUAL] = report[5]
-            series[i, _LIMITED] = report[2]
+                series[_ACTUAL, 0] = report[0]
+            series[_ACTUAL, i + 1] = report[5]
+            series[_LIMITED, i] = report[2]
             thrust, moment = report[0], report[1]
-        series[i, _THRUST], series[i, _MOMENT] = thrust, moment
+        series[_THRUST, i], series[_MOMENT, i] = thrust, moment
         if keep:
             for j in range(6):
                 details[i, j] = measured[j]
@@ -134,7 +135,7 @@ def _fly_serial(plants, bodies, actuators, turbulence, lines, turbulence_normals
         fly_flight(plants[f], bodies[f], actuators[f], turbulence[f], lines[f],
                    turbulence_normals[f], noise_normals[f], shapes[shape_index[f]],
                    laws[law_index[f]], law_states[f], references[reference_index[f]],
-                   control_rate, states[f], series[f], details[f])
+                   control_rate, states[f], series[:, f], details[f])
 
 
 @kernel(parallel=True)
@@ -145,7 +146,7 @@ def _fly_parallel(plants, bodies, actuators, turbulence, lines, turbulence_norma
         fly_flight(plants[f], bodies[f], actuators[f], turbulence[f], lines[f],
                    turbulence_normals[f], noise_normals[f], shapes[shape_index[f]],
                    laws[law_index[f]], law_states[f], references[reference_index[f]],
-                   control_rate, states[f], series[f], details[f])
+                   control_rate, states[f], series[:, f], details[f])
 
 
 @kernel
@@ -157,6 +158,7 @@ def shape_table(disturbances, control_rate, step, out):
 
 
 _parallel_lock = threading.Lock()     # numba's threading layers: one parallel call at a time
+_CHUNK = 4                            # flights per hand-out of the parallel loop
 
 
 def reference_rows(refs):
@@ -241,11 +243,15 @@ def fly_flights(plants, laws, references, control_rate, details=False, threads=1
     noisy = [p.sensors.normals is not None for p in plants]
     turbulence_normals = np.zeros((count, 3 * substeps * periods if any(turbulent) else 0))
     noise_normals = np.zeros((count, 6 * (periods + 1) if any(noisy) else 0))
-    for k, p in enumerate(plants):
-        if turbulent[k]:
-            p.wind.turbulence.normals.take_into(turbulence_normals[k])
-        if noisy[k]:
-            p.sensors.normals.take_into(noise_normals[k])
+    fills = ([(p.wind.turbulence.normals, turbulence_normals[k])
+              for k, p in enumerate(plants) if turbulent[k]]
+             + [(p.sensors.normals, noise_normals[k]) for k, p in enumerate(plants) if noisy[k]])
+    if threads > 1 and len(fills) > 1:        # numpy draws without the GIL: side by side
+        with ThreadPoolExecutor(min(int(threads), len(fills))) as pool:
+            list(pool.map(lambda fill: fill[0].take_into(fill[1]), fills))
+    else:
+        for normals, row in fills:
+            normals.take_into(row)
     args = (records, np.stack([p.body for p in plants]),
             _records([p.actuator_dynamics.state for p in plants]),
             _records([p.turbulence for p in plants]),
@@ -255,16 +261,20 @@ def fly_flights(plants, laws, references, control_rate, details=False, threads=1
             float(control_rate))
     ticks = periods + 1
     states = np.empty((count, ticks, 6))
-    series = np.zeros((count, ticks, len(SERIES_COLUMNS)))
+    series = np.zeros((len(SERIES_COLUMNS), count, ticks))
     kept = np.empty((count, ticks if details else 0, _DETAILS))
     if threads > 1 and count > 1:
         import numba
         with _parallel_lock:
             before = numba.get_num_threads()
             numba.set_num_threads(min(int(threads), numba.config.NUMBA_NUM_THREADS))
+            # flights handed out a few at a time (not one static share per thread): a
+            # thread that other work on the machine delays does not hold the rest back
+            chunk = numba.set_parallel_chunksize(_CHUNK)
             try:
                 _fly_parallel(*args, states, series, kept)
             finally:
+                numba.set_parallel_chunksize(chunk)
                 numba.set_num_threads(before)
     else:
         _fly_serial(*args, states, series, kept)

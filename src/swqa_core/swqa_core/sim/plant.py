@@ -17,6 +17,7 @@ the compiled closed loop (swqa_core.sim.closed_loop) calls the very same two for
 of its flights, with the normals of the whole flight drawn beforehand (``draws``).
 """
 
+import copy
 from typing import NamedTuple
 
 import numpy as np
@@ -173,6 +174,7 @@ class PlantSimulator:
         self._report = np.zeros(len(REPORT))
         self._shapes = np.zeros(1 + 2 * self.substeps)
         self._forcing = np.zeros((self.substeps, len(FORCING)))
+        _load_kernels(self)
 
     @property
     def state(self):
@@ -226,6 +228,23 @@ class PlantSimulator:
         noise = (self.sensors.normals.take_array(6 * (periods + 1))
                  if self.sensors.normals is not None else np.zeros(0))
         return turbulence, noise
+
+
+_kernels_loaded = False
+
+
+def _load_kernels(plant):
+    """Once per process: make the plant node's per-period calls on a copy of ``plant``,
+    so that their kernels are loaded (or compiled) at its construction, not in the first
+    period of a flight (a real-time plant would be late)."""
+    global _kernels_loaded
+    if _kernels_loaded:
+        return
+    _kernels_loaded = True
+    scratch = copy.deepcopy(plant)
+    scratch.measure(0)
+    scratch.advance(0.0, 0.0, 0.0)
+    scratch.air_data(0.0), scratch.wind_at(0.0), scratch.disturbance_at(0.0)
 
 
 _STILL_AIR = np.zeros((), dtype=WIND)

@@ -141,15 +141,15 @@ def flight_record(flown, t, ref, windy, modelled, flight=None):
     reference series, ``windy`` / ``modelled`` whether the wind / the commanded and
     actual thrust series are kept."""
     pick = slice(None) if flight is None else flight
-    states, series = flown.states[pick], flown.series[pick]
+    states = flown.states[pick]
 
     def column(name):
-        return np.ascontiguousarray(series[..., SERIES_COLUMNS.index(name)])
+        return flown.series[SERIES_COLUMNS.index(name), pick]
 
-    wind = series[..., SERIES_COLUMNS.index("wind_x"):SERIES_COLUMNS.index("wind_z") + 1]
+    wind = np.stack([column("wind_x"), column("wind_z")], axis=-1) if windy else None
     return FlightRecord(
-        t=t, state=np.ascontiguousarray(states), ref=ref, thrust=column("thrust"),
-        moment=column("moment"), wind=np.ascontiguousarray(wind) if windy else None,
+        t=t, state=states, ref=ref, thrust=column("thrust"),
+        moment=column("moment"), wind=wind,
         commanded_thrust=column("commanded_thrust") if modelled else None,
         actual_thrust=column("actual_thrust") if modelled else None, alpha=column("alpha"))
 
@@ -166,7 +166,7 @@ def _fly_compiled(plant, law, kind, refs, columns, simulation, modelled):
     columns = dict(zip([name for name, _ in DETAIL_COLUMNS],
                        np.split(details, np.cumsum([size for _, size in DETAIL_COLUMNS])[:-1],
                                 axis=1)))
-    limited = flown.series[0, :n, SERIES_COLUMNS.index("limited")] != 0.0
+    limited = flown.series[SERIES_COLUMNS.index("limited"), 0, :n] != 0.0
     return SimulationResult(
         record, _Items(n + 1, lambda i: command_of(columns["command"][i], refs[i], kind)),
         limited, np.ascontiguousarray(columns["measured"]),
