@@ -33,6 +33,7 @@ import functools
 import hashlib
 import importlib
 import os
+import shutil
 import sys
 import threading
 import time
@@ -238,9 +239,22 @@ def main(argv=None):
     warm_up()
     marker.parent.mkdir(parents=True, exist_ok=True)
     marker.write_text("")
+    stale = _prune(cache_directory())
     print(f"swqa_core kernels: {time.perf_counter() - started:.1f} s to compile or load "
-          f"every kernel, cache {cache_directory()}")
+          f"every kernel, cache {cache_directory()}"
+          + (f" ({stale} caches of earlier sources removed)" if stale else ""))
     return 0
+
+
+def _prune(directory):
+    """Remove the caches of other sources beside ``directory`` in this package's own
+    __pycache__ (never under a shared $NUMBA_CACHE_DIR); returns how many."""
+    if directory.parent != _PACKAGE / "__pycache__":
+        return 0
+    stale = [d for d in directory.parent.glob("kernels-*") if d != directory and d.is_dir()]
+    for d in stale:
+        shutil.rmtree(d, ignore_errors=True)
+    return len(stale)
 
 
 if __name__ == "__main__":

@@ -4,12 +4,13 @@ law and metrics.
 Each flight is its resolved scenario (``Scenario.with_values`` of the base). The flights
 whose law is ``lq`` or ``trim`` are grouped by what fixes the shapes of their series
 (the tick clock, the sensor delay, whether the wind and the actuator models are on, the
-aerodynamic model) and each group is flown in one call of the compiled closed loop
+aerodynamic model) and flown BATCH flights per call of the compiled closed loop
 (swqa_core.sim.closed_loop): every flight's own PlantSimulator and law, built as a single
 run builds them, through the very kernels a single run (``simulate``), the plant node
 and the controller node run, so a flight's series are those of its single run bit for
-bit. The metrics are ``flight_metrics`` of the group's FlightRecord (numpy, over the
-flights at once). The flights of the baselines (``px4``, ``ardupilot``: Python laws) are
+bit. The metrics are ``flight_metrics`` of each batch's FlightRecord (numpy, over its
+flights at once). The compiled calls run on a thread of their own while this one builds
+the next batch and evaluates the last's metrics. The flights of the baselines (``px4``, ``ardupilot``: Python laws) are
 flown one by one with ``simulate``, through the compiled plant.
 
 The reference path, its samples and the controller design depend on the design model
@@ -22,6 +23,7 @@ nor on the threads.
 """
 
 import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -190,8 +192,8 @@ def fly_flights(scenarios, cache=None, grid=None, threads=None):
                sc.wind.active, sc.actuators.ideal, sc.aero.model)
         groups.setdefault(key, []).append((i, sc, design))
     for members in groups.values():
-        indices = [m[0] for m in members]
-        _store(metrics, failure, series, indices, _fly_group(members, cache, threads), grid)
+        for indices, flown in _fly_group(members, cache, threads):
+            _store(metrics, failure, series, indices, flown, grid)
     for name in SERIES:
         if series[name] is None:
             series[name] = np.full((count, len(grid)), np.nan, dtype=np.float32)
@@ -205,15 +207,41 @@ def _fly_one(sc, cache):
 
 
 def _fly_group(members, cache, threads):
-    """(metrics dict of (F,) arrays, record of the F flights) of one group: each flight's
-    PlantSimulator and law as a single run builds them, flown in one compiled call."""
+    """Yield (indices, (metrics dict of (B,) arrays, record of the B flights)) of the
+    flights of one group, BATCH at a time: each flight's PlantSimulator and law built as a
+    single run builds them, each batch flown in one compiled call. The calls run on a
+    thread of their own (their kernels release the GIL) while this thread builds the next
+    batch and evaluates the last one's metrics: the two overlap."""
+    batches = [members[lo:lo + BATCH] for lo in range(0, len(members), BATCH)]
+    with ThreadPoolExecutor(1) as pool:
+        flying = []                  # (members, plants, future), in the order submitted
+        for batch in batches + [None]:
+            if batch is not None:
+                plants, laws, rows, rate = _build(batch, cache)
+                flying.append((batch, plants, pool.submit(fly_compiled, plants, laws, rows,
+                                                          rate, threads=threads)))
+            if len(flying) == 2 or batch is None and flying:
+                done, plants, future = flying.pop(0)
+                yield [m[0] for m in done], _outcome(done, plants, future.result(), cache)
+
+
+BATCH = 64      # flights per compiled call of a group (the calls and the Python overlap)
+
+
+def _build(members, cache):
+    """(plants, laws, reference rows, control rate) of the flights ``members``."""
+    scenarios = [m[1] for m in members]
+    plants = [PlantSimulator(sc, initial_state(cache.references(sc)[0])) for sc in scenarios]
+    laws = [cache.law(sc, m[2]) for sc, m in zip(scenarios, members)]
+    rows = [cache.reference_rows(sc) for sc in scenarios]
+    return plants, laws, rows, scenarios[0].simulation.control_rate
+
+
+def _outcome(members, plants, flown, cache):
+    """(metrics dict of (B,) arrays, record) of the flown flights ``members``."""
     scenarios = [m[1] for m in members]
     first = scenarios[0]
     sim = first.simulation
-    plants = [PlantSimulator(sc, initial_state(cache.references(sc)[0])) for sc in scenarios]
-    laws = [cache.law(sc, m[2]) for sc, m in zip(scenarios, members)]
-    flown = fly_compiled(plants, laws, [cache.reference_rows(sc) for sc in scenarios],
-                         sim.control_rate, threads=threads)
     columns = [cache.reference_columns(sc) for sc in scenarios]
     if all(c is columns[0] for c in columns):
         ref = {f: columns[0][f] for f in REF_FIELDS}
