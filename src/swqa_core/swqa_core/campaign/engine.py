@@ -23,7 +23,7 @@ nor on the threads.
 """
 
 import os
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -209,11 +209,12 @@ def _fly_one(sc, cache):
 def _fly_group(members, cache, threads):
     """Yield (indices, (metrics dict of (B,) arrays, record of the B flights)) of the
     flights of one group, BATCH at a time: each flight's PlantSimulator and law built as a
-    single run builds them, each batch flown in one compiled call. The calls run on a
-    thread of their own (their kernels release the GIL) while this thread builds the next
-    batch and evaluates the last one's metrics: the two overlap."""
+    single run builds them, each batch flown in one compiled call. With ``threads`` > 1
+    the calls run on a thread of their own (their kernels release the GIL) while this
+    thread builds the next batch and evaluates the last one's metrics: the two overlap.
+    With one thread, one after the other."""
     batches = [members[lo:lo + BATCH] for lo in range(0, len(members), BATCH)]
-    with ThreadPoolExecutor(1) as pool:
+    with (ThreadPoolExecutor(1) if threads > 1 else _Inline()) as pool:
         flying = []                  # (members, plants, future), in the order submitted
         for batch in batches + [None]:
             if batch is not None:
@@ -226,6 +227,21 @@ def _fly_group(members, cache, threads):
 
 
 BATCH = 64      # flights per compiled call of a group (the calls and the Python overlap)
+
+
+class _Inline:
+    """An executor that runs what is submitted at once, on this thread."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+    def submit(self, function, *args, **kwargs):
+        future = Future()
+        future.set_result(function(*args, **kwargs))
+        return future
 
 
 def _build(members, cache):

@@ -37,8 +37,8 @@ from ..jit import kernel
 from .aero import AERO, AeroConfig, aero_record, coefficients, paper_coefficients
 
 __all__ = ["LongitudinalModel", "AeroSample", "AIRFRAME", "FORCING", "rk4_hold",
-           "rk4_period", "accelerations", "air_data", "forces", "wrap_angle",
-           "principal_angle"]
+           "rk4_period", "accelerations", "air_data", "angle_of_attack", "forces",
+           "wrap_angle", "principal_angle"]
 
 _PI = math.pi
 _TWO_PI = 2.0 * math.pi
@@ -96,14 +96,22 @@ def forces(airframe, speed, alpha):
 
 
 @kernel
+def angle_of_attack(x_dot, z_dot, theta, wind_x, wind_z):
+    """(G [rad], alpha [rad]) of the velocity (dX/dt, dZ/dt) [m/s] and pitch Theta [rad]
+    in the wind (wx, wz) [m/s]: G = atan2(-v_a,z, v_a,x), alpha = Theta - G wrapped to
+    (-pi, pi]."""
+    xa, za = x_dot - wind_x, z_dot - wind_z
+    gamma = math.atan2(-za, xa)
+    return gamma, wrap_angle(theta - gamma)
+
+
+@kernel
 def air_data(airframe, x_dot, z_dot, theta, wind_x, wind_z):
     """(V [m/s], G [rad], alpha [rad], L [N], D [N], M [N m]) of the velocity (dX/dt,
-    dZ/dt) [m/s] and pitch Theta [rad] in the wind (wx, wz) [m/s]: V = |v_a|,
-    G = atan2(-v_a,z, v_a,x), alpha = Theta - G wrapped to (-pi, pi]."""
-    xa, za = x_dot - wind_x, z_dot - wind_z
-    speed = math.hypot(xa, za)
-    gamma = math.atan2(-za, xa)
-    alpha = wrap_angle(theta - gamma)
+    dZ/dt) [m/s] and pitch Theta [rad] in the wind (wx, wz) [m/s]: V = |v_a| and
+    ``angle_of_attack``."""
+    speed = math.hypot(x_dot - wind_x, z_dot - wind_z)
+    gamma, alpha = angle_of_attack(x_dot, z_dot, theta, wind_x, wind_z)
     lift, drag, moment = forces(airframe, speed, alpha)
     return speed, gamma, alpha, lift, drag, moment
 

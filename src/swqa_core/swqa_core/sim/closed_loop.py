@@ -4,7 +4,7 @@ tick by tick, in one kernel call.
 Per flight and per tick n at t_n = n / control_rate, in the order of the plant node's
 and the controller node's calls (sim.simulate.fly is the same loop in Python):
 
-    record the state, the wind and alpha at t_n      (wind_at, air_data)
+    record the state, the wind and alpha at t_n      (wind_at, angle_of_attack)
     measured = the sensors at tick n                 (model.sensors.measure)
     command = the law's step                         (control.lq_bj.control_step)
     hold it over the period (the last: its limits)   (sim.plant.advance_period)
@@ -30,7 +30,7 @@ from ..control.lq_bj import COMMAND_SIZE, REFERENCE, control_step
 from ..jit import kernel
 from ..model.actuators import limit
 from ..model.disturbance import NONE, shape_key, shape_row
-from ..model.dynamics import air_data
+from ..model.dynamics import angle_of_attack
 from ..model.sensors import measure
 from ..model.wind import wind_at
 from .plant import REPORT, advance_period
@@ -99,7 +99,7 @@ def fly_flight(plant, body, actuators, turbulence, line, turbulence_normals, noi
         if windy:
             wx, wz = wind_at(plant["wind"], turbulence, t)
         series[_WIND_X, i], series[_WIND_Z, i] = wx, wz
-        series[_ALPHA, i] = air_data(plant["airframe"], body[2], body[3], body[4], wx, wz)[2]
+        series[_ALPHA, i] = angle_of_attack(body[2], body[3], body[4], wx, wz)[1]
         noise = noise_normals[6 * i:6 * i + 6] if noisy else noise_normals
         measure(plant["sensors"], line, i, body[:6], noise, measured)
         control_step(law, law_state, measured, references[i], command)
