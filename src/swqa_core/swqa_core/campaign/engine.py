@@ -9,9 +9,10 @@ aerodynamic model) and flown BATCH flights per call of the compiled closed loop
 run builds them, through the very kernels a single run (``simulate``), the plant node
 and the controller node run, so a flight's series are those of its single run bit for
 bit. The metrics are ``flight_metrics`` of each batch's FlightRecord (numpy, over its
-flights at once). The compiled calls run on a thread of their own while this one builds
-the next batch and evaluates the last's metrics. The flights of the baselines (``px4``, ``ardupilot``: Python laws) are
-flown one by one with ``simulate``, through the compiled plant.
+flights at once). With more than one thread, the compiled calls run on a thread of
+their own while this one builds the next batch and evaluates the last's metrics. The
+flights of the baselines (``px4``, ``ardupilot``: Python laws) are flown one by one with
+``simulate``, through the compiled plant.
 
 The reference path, its samples and the controller design depend on the design model
 and the path only; ``DesignCache`` computes each once per distinct value of the keys

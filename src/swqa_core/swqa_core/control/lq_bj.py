@@ -111,16 +111,20 @@ def control_step(law, state, measured, ref, out):
     x = out[6:12]
     incremental(measured, ref, x)
     gain = law["gain"]
-    out[2], out[3] = -dot(gain, 0, x), -dot(gain, 1, x)
+    for i in range(2):            # rows by a loop index: one compiled dot, not one per row
+        out[2 + i] = -dot(gain, i, x)
     used = out[12:18]
     for j in range(6):
         used[j] = xhat[j]
     if law["filtered"]:
         y = (x[0], x[2])
         c = law["output"]
-        e = (dot(c, 0, used) - y[0], dot(c, 1, used) - y[1])
+        for i in range(2):
+            out[4 + i] = dot(c, i, used) - y[i]        # C x^ - y
         h_left = law["h_left"]
-        out[4], out[5] = dot(h_left, 0, e), dot(h_left, 1, e)
+        e = (out[4], out[5])
+        for i in range(2):
+            out[4 + i] = dot(h_left, i, e)             # u^ = H^l (C x^ - y)
         phi, gamma = law["phi"], law["gamma"]
         for j in range(6):
             xhat[j] = dot(phi, j, used) + dot(gamma, j, y)
@@ -266,7 +270,7 @@ class ControlLaw(Controller):
             aug = np.zeros((n + 2, n + 2))
             aug[:n, :n] = bj_filter.a_y
             aug[:n, n:] = bj_filter.b_y
-            from scipy.linalg import expm   # here, not at import: start-up of nodes that never filter
+            from scipy.linalg import expm   # here, not at import: nodes that never filter
             disc = expm(aug * self.control_period)
             law["filtered"] = True
             law["phi"] = disc[:n, :n]

@@ -233,6 +233,8 @@ def fly_flights(plants, laws, references, control_rate, details=False, threads=1
     FlownFlights.
     """
     count = len(plants)
+    if any(p.sensors.tick != 0 for p in plants):
+        raise ValueError("fly_flights: a plant that has measured already (fly from tick 0)")
     periods = references[0].shape[0] - 1
     substeps = int(plants[0].record[0]["substeps"])
     laws, law_index = _table(laws)
