@@ -44,6 +44,12 @@ ROOT = HERE.parent
 PROBE = HERE / "engine_probe.py"
 
 
+# A fresh process's first kernel call, timed from before the import of swqa_core.
+_FIRST_KERNEL = ("import time; t = time.perf_counter(); "
+                 "from swqa_core.model.aero import stall_blend; stall_blend(0.1, 0.2, 50.0); "
+                 "print(time.perf_counter() - t)")
+
+
 def load():
     return "load average %.2f %.2f %.2f" % os.getloadavg()
 
@@ -135,20 +141,25 @@ def main():
         wall, out = cold.run(["-m", "swqa_core.jit"])
         print(f"compile: {wall:.1f} s for every kernel into an empty cache (a fresh clone's "
               f"`make setup` does it once): {out.strip()}")
-        loads = [new.run(["-m", "swqa_core.jit"])[0] for _ in rounds]
-        print(f"cached: {median(loads):.2f} s for a fresh process to import numba and load "
-              f"every kernel from the cache (python -m swqa_core.jit)  [{load()}]")
+        first = [float(new.run(["-c", _FIRST_KERNEL])[1]) for _ in rounds]
+        print(f"cached: a process's first kernel call (numba's import and initialisation, "
+              f"one kernel loaded from the cache) {median(first):.2f} s  [{load()}]")
 
         # -- T1, T2: 10 000 S2_real flights -------------------------------------------------
         chunk = 1000
         t1 = {"old": [], "new": [], "new1": [], "new_w2": []}
+        loaded = []
         for _ in rounds:
             t1["old"].append(old.probe("campaign", "S2_real", args.big, chunk, 0)["wall"])
-            t1["new"].append(new.probe("campaign", "S2_real", args.big, chunk, 0)["wall"])
+            out = new.probe("campaign", "S2_real", args.big, chunk, 0)
+            t1["new"].append(out["wall"])
+            loaded.append(out["load"])
             t1["new1"].append(new.probe("campaign", "S2_real", args.big, chunk, 0,
                                         threads=1)["wall"])
             t1["new_w2"].append(new.probe("campaign", "S2_real", args.big, chunk, 2)["wall"])
         ms = {k: median(v) / args.big * 1e3 for k, v in t1.items()}
+        print(f"(each new in-process run: its kernels loaded from the cache, and the warm-up "
+              f"flights flown, in {median(loaded):.2f} s before the timing starts)")
         threads = len(os.sched_getaffinity(0))
         ratio = ms["old"] / ms["new"]
         print(f"T1 {args.big} S2_real flights in-process (chunks of {chunk}): old "
