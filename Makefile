@@ -21,6 +21,9 @@ build: $(STAMP)
 	@mkdir -p log; $(ENV) colcon build --symlink-install --event-handlers console_cohesion- summary+ \
 	    > log/colcon-build.txt 2>&1 || { mkdir -p log; cat log/colcon-build.txt; exit 1; }
 	@tail -n 1 log/colcon-build.txt
+	@# Compile the kernels into their on-disk cache now (or load them: a second run with
+	@# nothing changed takes a second), so that no node or test compiles at start-up.
+	@$(ENV) python -m swqa_core.jit --if-needed
 
 # The main job: the paper's take-off (S2) through the ROS graph, recorded, summarised.
 demo: setup
@@ -42,6 +45,7 @@ docs: reproduce
 	@$(ENV) swqa-compare --update-doc docs/baselines.md --figures docs/figures \
 	    --out bags/compare > /dev/null
 	@$(ENV) swqa-latency --update-doc docs/latency.md --figures docs/figures > /dev/null
+	@$(ENV) python -m swqa_core.reports.outcomes --update-doc docs/outcomes.md > /dev/null
 
 # docs/figures: S1, S2, S3 flown through the graph, then the paper's Fig. 2 and Fig. 3.
 figures: setup
