@@ -34,6 +34,10 @@ search:
   path.partition_exponent: {bounds: [0.1, 1.0], log: true}
 objective:
   secondary: {metric: iae_y, goal: min}    # [m] mean IAE of y (V.7) over the flown flights
-optimiser: {method: cma, seed: 1, sigma0: 0.2}           # 11 candidates per generation
-budget: {evaluations: 121}                 # 11 generations
+# sigma0: 0.1 of each range per step (a factor 1.6 on a weight). The paper's design lies
+# at the edge of (IV.4) (lambda_1* = 0.006, and lambda_min(Q0) = 1 is shared by four
+# weights): most of the first candidates are refused, which costs no flight, and the
+# graded score of a refusal leads the search back inside.
+optimiser: {method: cma, seed: 1, sigma0: 0.1}           # 11 candidates per generation
+budget: {evaluations: 198}                 # 18 generations
 sensitivity: {step: 0.2}

@@ -163,13 +163,30 @@ def design_summary(scenario):
         out["refused"] = str(exc)
     try:
         design = scenario.controller_design(enforce=False)
-    except SwqaError:
+    except SwqaError:          # the filter failed: the margins of the LQ design alone
+        out["margins"] = _margins(scenario)
         return out
     out["margins"] = [float(v) for v in design.margins]
     out["closed_loop"] = [complex(v) for v in design.design.closed_loop_eigenvalues]
     if design.bj_filter is not None and design.filter_config.enabled:
         out["filter"] = [complex(v) for v in design.bj_filter.eigenvalues]
     return out
+
+
+def _margins(scenario):
+    """lambda_k* of (IV.4), k = 0..N, of the scenario's LQ design on its check model (as
+    design.controller_design computes them), or None when they cannot be computed."""
+    from ..design.linear_model import input_matrix, model_matrices
+    from ..design.lq_design import lq_design, stability_margins
+    config = scenario.design
+    try:
+        path = scenario.reference_path()
+        models = model_matrices(path, config.check_model)
+        check = lq_design(models[config.j], input_matrix(path.model.params),
+                          np.diag(config.Q0), np.diag(config.R))
+        return [float(v) for v in stability_margins(check, models)]
+    except (SwqaError, IndexError):
+        return None
 
 
 def min_margin(summary):
