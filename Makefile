@@ -7,7 +7,7 @@ STAMP := $(VENV)/.requirements.stamp
 ENV := source scripts/env.sh &&
 PYTEST_ARGS ?=
 
-.PHONY: setup build demo test reproduce docs figures golden bench clean
+.PHONY: setup build demo test reproduce docs figures golden bench clean tuning
 
 setup: $(STAMP) build
 
@@ -42,6 +42,16 @@ docs: reproduce
 	@$(ENV) swqa-compare --update-doc docs/baselines.md --figures docs/figures \
 	    --out bags/compare > /dev/null
 	@$(ENV) swqa-latency --update-doc docs/latency.md --figures docs/figures > /dev/null
+	@$(ENV) python -m swqa_core.tuning.examples --update-doc docs/tuning.md \
+	    --figures docs/figures > /dev/null
+
+# The shipped tuning example whole (tens of minutes): config/tuning/S2_real.yaml into
+# tuning/S2_real, its record into docs/tuning/S2_real, config/scenarios/S2_real_tuned.yaml,
+# then the blocks and figures of docs/tuning.md.
+tuning: setup
+	@$(ENV) swqa-tune S2_real --workers 2 --out tuning/S2_real
+	@$(ENV) python -m swqa_core.tuning.examples --from tuning/S2_real \
+	    --update-doc docs/tuning.md --figures docs/figures > /dev/null
 
 # docs/figures: S1, S2, S3 flown through the graph, then the paper's Fig. 2 and Fig. 3.
 figures: setup

@@ -3,6 +3,7 @@ small tuning in this process, on a LocalCluster and stopped and run again, refus
 candidates scored, the tuned scenario file flown by the tools, and the shipped example's
 record against docs/tuning.md."""
 
+import json
 import math
 import os
 import signal
@@ -295,3 +296,62 @@ def test_swqa_tune_rejects_bad_input_in_one_line(tmp_path):
                              capture_output=True, text=True, timeout=120)
         assert run.returncode == 2 and message in run.stderr, run.stderr
         assert "Traceback" not in run.stderr and len(run.stderr.strip().splitlines()) == 1
+
+
+# -- the shipped example ----------------------------------------------------------------
+def test_the_shipped_example_is_current():
+    """docs/tuning.md against its record (docs/tuning/S2_real): the record is of today's
+    config/tuning/S2_real.yaml, the blocks are what the record gives, the shipped tuned
+    scenario is the record's best, and a sample of the held-out and training flights
+    (every flight the designs disagree on, up to 24, and 8 others) flies again as
+    recorded. The search itself is not run again (tens of minutes: make tuning)."""
+    from swqa_core.analysis.docblocks import stale_blocks
+    from swqa_core.tuning.examples import record_dir, refly, tuned_scenario_path
+    from swqa_core.tuning.report import Record, blocks
+    record = Record(record_dir())
+    spec = load_tuning("S2_real")
+    assert record.mapping == spec.to_mapping(), "config/tuning/S2_real.yaml changed: " \
+        "make tuning"
+    assert stale_blocks(ROOT / "docs" / "tuning.md", blocks(record)) == []
+    tuned = load_scenario(tuned_scenario_path()).flat()
+    best = record.result["best"]["values"]
+    for key in spec.search:
+        value = best[key.name][key.index] if key.index is not None else best[key.name]
+        assert key.of(tuned) == value, key.key
+    expected = load_scenario("S2_real").with_values(best).flat()
+    assert {k: v for k, v in tuned.items() if k not in ("name", "description")} == \
+        {k: v for k, v in expected.items() if k not in ("name", "description")}
+    assert refly(record) == [] and refly(record, "training", discordant=8, others=4) == []
+
+
+def test_the_tuned_scenario_flies_through_the_graph_as_offline(tmp_path):
+    """swqa-run S2_real_tuned: the outcome, every criterion's margin and crossing time
+    through the ROS graph equal the offline flight's to 1e-9."""
+    from metric_checks import metric_differences
+    from swqa_core.analysis.metrics import scenario_metrics
+    from swqa_core.sim.simulate import simulate
+    from swqa_graph.processes import executable
+    out = tmp_path / "summary.json"
+    env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
+    proc = subprocess.run([str(executable("swqa_bringup", "swqa-run")), "S2_real_tuned",
+                           "--bag", "tuned", "--bags-dir", str(tmp_path), "--json", str(out)],
+                          capture_output=True, text=True, timeout=300, env=env)
+    summary = json.loads(out.read_text()) if out.exists() else None
+    assert proc.returncode in (0, 6, 7, 8) and summary and not summary["failures"], \
+        proc.stdout[-2000:] + proc.stderr[-2000:]
+    scenario = load_scenario("S2_real_tuned")
+    offline = scenario_metrics(simulate(scenario).record, scenario)
+    judged = {k: v for k, v in offline.items() if k.endswith(("_margin", "_at")) or k in (
+        "outcome", "criteria", "time_to_level", "iae_y", "tracking_ok")}
+    assert len(judged) >= 16
+    assert metric_differences(summary["metrics"], judged, 1e-9) == []
+
+
+def test_the_tuned_scenario_is_compared_with_the_other_laws(tmp_path):
+    """swqa-compare takes the tuned scenario as it is (the lq law, 10 s)."""
+    from swqa_graph.processes import executable
+    proc = subprocess.run([str(executable("swqa_bringup", "swqa-compare")), "--laws", "lq",
+                           "--scenarios", "S2_real", "S2_real_tuned", "--out", str(tmp_path)],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    assert "| S2_real_tuned" in proc.stdout

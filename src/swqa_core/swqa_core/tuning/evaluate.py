@@ -88,8 +88,11 @@ def score(outcome, secondary, goal, margin):
     secondary : (F,) array_like of the secondary metric per flight (NaN where none).
     goal : 'min' or 'max'.
     margin : float, min lambda_k* (k = 1..N) of the candidate's design, NaN if unknown.
-    reasons : the refusals are read from the outcome: every flight refused with the
-        design is a refused design.
+
+    Returns
+    -------
+    Score : J of the module docstring; a candidate none of whose flights flew (the
+        design refused) scores by ``margin``.
     """
     outcome = list(outcome)
     n = len(outcome)

@@ -385,18 +385,28 @@ def figures(record, out, prefix):
     if profile:
         fig, ax = plt.subplots(figsize=(7.5, 0.45 * len(spec.search) + 1.5))
         best = c["candidate"].index(record.result["best"]["candidate"])
+        deltas = [c["successes"][j] - c["successes"][best] for j in profile
+                  if not c["refused"][j]]
+        left = min(deltas + [-1]) - 1
+        seen = set()
         for i, key in enumerate(spec.search):
             for tag, colour, dy in (("-", "tab:blue", -0.18), ("+", "tab:red", 0.18)):
                 label = f"s{i:02d}{tag}"
-                if label in c["candidate"]:
-                    j = c["candidate"].index(label)
-                    delta = (c["successes"][j] - c["successes"][best]) if not \
-                        c["refused"][j] else -c["flights"][best]
-                    ax.barh(i + dy, delta, height=0.34, color=colour,
-                            label=f"a step {'down' if tag == '-' else 'up'}" if i == 0 else None)
+                if label not in c["candidate"]:
+                    continue
+                j = c["candidate"].index(label)
+                name = f"a step {'down' if tag == '-' else 'up'}"
+                if c["refused"][j]:
+                    ax.plot([left], [i + dy], "x", color=colour)
+                    ax.annotate("refused", (left, i + dy), xytext=(6, -3),
+                                textcoords="offset points", fontsize=7, color=colour)
+                else:
+                    ax.barh(i + dy, c["successes"][j] - c["successes"][best], height=0.34,
+                            color=colour, label=name if name not in seen else None)
+                    seen.add(name)
         ax.set_yticks(range(len(spec.search)), [k.key for k in spec.search], fontsize=8)
         ax.axvline(0, color="black", lw=0.8)
-        ax.set(xlabel="successes - the best's (training flights; refused: -all)",
+        ax.set(xlabel="successes - the best's, on the training flights (x: refused)",
                title="one key at a time around the best")
         ax.grid(alpha=0.3, axis="x")
         ax.legend(fontsize=8)
