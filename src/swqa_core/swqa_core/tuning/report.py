@@ -344,38 +344,50 @@ def figures(record, out, prefix):
     spec = record.spec
     names = []
 
-    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    fig, (ax, low) = plt.subplots(2, 1, figsize=(7.5, 6.4), sharex=True,
+                                  gridspec_kw={"height_ratios": [2, 1]})
     n = c["flights"][0]
+    secondary = f"mean:{spec.secondary}"
     rows = record.search_rows()
     g = np.array([c["generation"][i] for i in rows])
     p = np.array([c["p_success"][i] if not c["refused"][i] else np.nan for i in rows])
     ax.scatter(g, 100 * p, s=10, color="tab:gray", alpha=0.5, label="candidates (flown)")
     gens = _generations(record)
-    best, so_far, med = [], [], []
+    best, so_far, med, top_s, so_far_s = [], [], [], [], []
+    leader = None
     for _, members in gens:
         top = max(members, key=lambda i: (c["objective"][i], -i))
+        if leader is None or c["objective"][top] > c["objective"][leader]:
+            leader = top
         best.append(c["p_success"][top] if not c["refused"][top] else np.nan)
-        previous = [v for v in (best[-1], so_far[-1] if so_far else np.nan) if v == v]
-        so_far.append(max(previous) if previous else np.nan)
+        so_far.append(c["p_success"][leader] if not c["refused"][leader] else np.nan)
+        top_s.append(c[secondary][top])
+        so_far_s.append(c[secondary][leader])
         value = float(np.median([c["objective"][i] for i in members]))
         med.append(math.floor(n * value + 1e-9) / n if value >= 0 else np.nan)
     x = [gen for gen, _ in gens]
     ax.plot(x, 100 * np.array(best), "o-", color="tab:blue", label="best of the generation")
     ax.plot(x, 100 * np.array(med), "s--", color="tab:orange", label="median of the generation")
     ax.plot(x, 100 * np.array(so_far), "-", color="black", lw=2, label="best so far")
-    paper = c["candidate"].index("paper") if "paper" in c["candidate"] else None
     train, _ = held_out(record, "training")
     ax.axhline(100 * train["first"]["success"]["rate"], color="tab:red", ls=":",
                label="paper's design")
-    ax.set(xlabel="generation", ylabel="P(success) on the training flights [%]",
+    ax.set(ylabel="P(success), training flights [%]",
            title=f"{spec.name}: CMA-ES on {n} training flights")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="lower right")
+    low.plot(x, top_s, "o-", color="tab:blue", label="best of the generation")
+    low.plot(x, so_far_s, "-", color="black", lw=2, label="best so far")
+    if "paper" in c["candidate"]:
+        low.axhline(c[secondary][c["candidate"].index("paper")], color="tab:red", ls=":",
+                    label="paper's design")
+    low.set(xlabel="generation", ylabel=f"mean {spec.secondary} [{UNITS.get(spec.secondary, '-')}]")
+    low.grid(alpha=0.3)
+    low.legend(fontsize=8)
     fig.tight_layout()
     names.append(f"{prefix}_convergence.png")
     fig.savefig(out / names[-1], dpi=90)
     plt.close(fig)
-    del paper
 
     flights = saved_flights(record)
     if flights:
@@ -425,9 +437,9 @@ def _flights_figure(record, flights, path, plt):
     table = record.validation
     for col, k in enumerate(flights):
         i = table["flight"].index(k)
-        for label, scenario, style in (("paper", scenarios[k][0], dict(color="tab:red",
-                                                                        ls="--")),
-                                       ("tuned", scenarios[k][1], dict(color="tab:blue"))):
+        for label, scenario, style in (("tuned", scenarios[k][1], dict(color="tab:blue")),
+                                       ("paper", scenarios[k][0], dict(color="tab:red",
+                                                                        ls="--", lw=1.6))):
             rec = simulate(scenario).record
             st = rec.state
             wind = rec.wind if rec.wind is not None else np.zeros((len(rec.t), 2))
