@@ -162,6 +162,7 @@ def tune(spec, directory, workers=0, address=None, evaluations=None, wall_time=N
             profile = [have[label] for label, *_ in todo]
             say(f"swqa-tune: sensitivity profile: {len(profile)} candidates")
         result = {"best": best, "paper": paper, "candidates": candidates,
+                  "budget": {"evaluations": evaluations, "wall_time": wall_time},
                   "profile": profile, "search": search, "reason": reason,
                   "executor": executor.where}
         if validate:
@@ -327,7 +328,7 @@ def write_record(spec, store, result, base):
         "search": {"evaluations": len(result["candidates"]),
                    "generations": len(result["candidates"]) // spec.population,
                    "popsize": spec.population, "stopped": result["reason"],
-                   "budget": {"evaluations": spec.evaluations, "wall_time": spec.wall_time},
+                   "budget": result["budget"],
                    "sigma": search.sigma, "spread": search.spread().tolist(),
                    "mean": search.mean().tolist(), "where": result["executor"]},
         "wall_time": {part: store.wall_time(part)

@@ -73,7 +73,8 @@ class TuningDirectory:
 
     def create(self, spec, base):
         """Write tuning.yaml, or check that the directory holds this same tuning: the
-        same file, base and optimiser (pycma and numpy: the replay depends on them). A
+        same file but for its budget (stored as last run), the same base and optimiser
+        (pycma and numpy: the replay depends on them). A
         run of another version of the project continues it and is added to
         ``versions`` (each candidate's rows are what the version that flew it flew;
         search.py checks that the training flights drawn are still the same)."""
@@ -81,12 +82,15 @@ class TuningDirectory:
         file = self.path / "tuning.yaml"
         if file.is_file():
             old = yaml.safe_load(file.read_text())
-            differ = [k for k in ("tuning", "optimiser", "base") if old.get(k) != new[k]]
+            differ = [k for k in ("tuning", "optimiser", "base")
+                      if _identity(k, old.get(k)) != _identity(k, new[k])]
             if differ:
                 raise ParameterError(f"{self.path} holds another tuning ({', '.join(differ)} "
                                      f"differ): remove it, or give another directory")
-            if new["version"] not in old["versions"]:
-                old["versions"].append(new["version"])
+            if new["version"] not in old["versions"] or old["tuning"] != new["tuning"]:
+                if new["version"] not in old["versions"]:
+                    old["versions"].append(new["version"])
+                old["tuning"] = new["tuning"]         # its budget, as last run
                 _write_atomic(file, yaml.safe_dump(old, sort_keys=False, width=100).encode())
             return
         self.candidates.mkdir(parents=True, exist_ok=True)
@@ -145,6 +149,14 @@ class TuningDirectory:
         times[part] = float(times.get(part, 0.0)) + seconds
         _write_atomic(file, yaml.safe_dump(times).encode())
         return times[part]
+
+
+def _identity(part, value):
+    """What must match for a directory to continue a tuning: the file but its budget
+    (a larger budget continues the search), the optimiser's versions, the base."""
+    if part == "tuning" and isinstance(value, dict):
+        return {k: v for k, v in value.items() if k != "budget"}
+    return value
 
 
 def write_csv(path, columns):
