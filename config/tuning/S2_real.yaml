@@ -39,5 +39,5 @@ objective:
 # weights): most of the first candidates are refused, which costs no flight, and the
 # graded score of a refusal leads the search back inside.
 optimiser: {method: cma, seed: 1, sigma0: 0.1}           # 11 candidates per generation
-budget: {evaluations: 165}                 # 15 generations
+budget: {evaluations: 121}                 # 11 generations
 sensitivity: {step: 0.2}

@@ -154,6 +154,9 @@ def tune(spec, directory, workers=0, address=None, evaluations=None, wall_time=N
             started = time.perf_counter()
             todo = _profile_todo(spec, best)
             have = {label: _stored(store, label, spec) for label, *_ in todo}
+            for label, x, *_ in todo:       # of an earlier best (a continued search)
+                if have[label] is not None and list(have[label].x) != x:
+                    have[label] = None
             flown = _evaluate(spec, base, store, executor,
                               [t for t in todo if have[t[0]] is None])
             if flown:
