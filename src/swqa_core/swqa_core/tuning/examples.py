@@ -60,7 +60,7 @@ def adopt(directory):
         f"candidate {best['candidate']} of {record.result['search']['evaluations']}, "
         f"{c['successes'][train]}/{c['flights'][train]} training flights to success "
         f"(10 s flights).",
-        f"docs/tuning.md: how it was chosen and how it does on held-out flights "
+        "docs/tuning.md: how it was chosen and how it does on held-out flights",
         f"(its record: docs/tuning/{EXAMPLE}/)."]))
     return target
 
