@@ -318,10 +318,11 @@ def test_the_shipped_example_is_current():
     for key in spec.search:
         value = best[key.name][key.index] if key.index is not None else best[key.name]
         assert key.of(tuned) == value, key.key
-    expected = load_scenario("S2_real").with_values(best).flat()
-    assert {k: v for k, v in tuned.items() if k not in ("name", "description")} == \
-        {k: v for k, v in expected.items() if k not in ("name", "description")}
-    assert refly(record) == [] and refly(record, "training", discordant=8, others=4) == []
+    expected = record.tuned().flat()               # as the tuned design's flights flew
+    aside = ("name", "description", *spec.overrides)      # the file is the design alone
+    assert {k: v for k, v in tuned.items() if k not in aside} == \
+        {k: v for k, v in expected.items() if k not in aside}
+    assert refly(record) == []
 
 
 def test_the_tuned_scenario_flies_through_the_graph_as_offline(tmp_path):

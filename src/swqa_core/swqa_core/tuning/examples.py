@@ -65,9 +65,11 @@ def adopt(directory):
     return target
 
 
-def refly(record, part="validation", discordant=24, others=8):
-    """Fly again, with both designs, the flights of the record's ``part`` where the two
-    designs' outcomes differ (up to ``discordant``) and the first ``others`` others.
+def refly(record, sample=(("validation", 24, 8), ("training", 8, 4))):
+    """Fly again, with both designs and in one batch of the campaign engine, a sample of
+    the record's flights: for each (part, discordant, others) of ``sample``, the flights
+    of ``part`` where the two designs' outcomes differ (up to ``discordant``) and the
+    first ``others`` others.
 
     Returns
     -------
@@ -75,29 +77,33 @@ def refly(record, part="validation", discordant=24, others=8):
     1e-6 relative and 1e-9 absolute); empty when the sample flies as recorded.
     """
     from .report import flight_scenarios
-    table = getattr(record, part)
-    differ = [k for k, a, b in zip(table["flight"], table["paper:outcome"],
-                                   table["tuned:outcome"]) if a != b][:discordant]
-    same = [k for k in table["flight"] if k not in differ][:others]
-    flights = differ + same
-    scenarios = flight_scenarios(record, flights, part)
-    metrics = [name.split(":", 1)[1] for name in table if name.startswith("paper:")
-               and not name.endswith((":outcome", ":criteria"))]
+    jobs, scenarios = [], []
+    for part, discordant, others in sample:
+        table = getattr(record, part)
+        differ = [k for k, a, b in zip(table["flight"], table["paper:outcome"],
+                                       table["tuned:outcome"]) if a != b][:discordant]
+        flights = differ + [k for k in table["flight"] if k not in differ][:others]
+        built = flight_scenarios(record, flights, part)
+        for column, label in ((0, "paper"), (1, "tuned")):
+            for k in flights:
+                jobs.append((part, table, k, label))
+                scenarios.append(built[k][column])
+    flown = fly_flights(scenarios, DesignCache(), np.zeros(0))
     problems = []
-    for column, label in ((0, "paper"), (1, "tuned")):
-        flown = fly_flights([scenarios[k][column] for k in flights], DesignCache(),
-                            np.zeros(0))
-        for j, k in enumerate(flights):
-            i = table["flight"].index(k)
-            if flown.outcome[j] != table[f"{label}:outcome"][i]:
-                problems.append(f"{part} flight {k}, {label}: {flown.outcome[j]} (recorded "
-                                f"{table[f'{label}:outcome'][i]})")
-            for m in metrics:
-                got, want = float(flown.metrics[m][j]), float(table[f"{label}:{m}"][i])
-                if not (np.isnan(got) and np.isnan(want)) and not np.isclose(
-                        got, want, rtol=1e-6, atol=1e-9):
-                    problems.append(f"{part} flight {k}, {label}: {m} = {got!r} (recorded "
-                                    f"{want!r})")
+    for j, (part, table, k, label) in enumerate(jobs):
+        i = table["flight"].index(k)
+        if flown.outcome[j] != table[f"{label}:outcome"][i]:
+            problems.append(f"{part} flight {k}, {label}: {flown.outcome[j]} (recorded "
+                            f"{table[f'{label}:outcome'][i]})")
+        for name in table:
+            if not name.startswith(f"{label}:") or name.endswith((":outcome", ":criteria")):
+                continue
+            m = name.split(":", 1)[1]
+            got, want = float(flown.metrics[m][j]), float(table[name][i])
+            if not (np.isnan(got) and np.isnan(want)) and not np.isclose(
+                    got, want, rtol=1e-6, atol=1e-9):
+                problems.append(f"{part} flight {k}, {label}: {m} = {got!r} (recorded "
+                                f"{want!r})")
     return problems
 
 

@@ -76,6 +76,11 @@ class Record:
         from ..scenario import load_scenario
         return load_scenario(self.stored["base"])
 
+    def tuned(self):
+        """The resolved scenario of the tuned design, as its flights flew it."""
+        from ..scenario import load_scenario
+        return load_scenario(self.result["tuned_scenario"])
+
     def search_rows(self):
         """Indices of the candidates of the search (not the profile, not the paper)."""
         return [i for i, g in enumerate(self.candidates["generation"]) if g >= 0]
@@ -299,7 +304,7 @@ def flight_scenarios(record, flights, part="validation"):
     table = getattr(record, part)
     names = list(table)
     varied = names[names.index("seed") + 1:names.index("paper:outcome")]
-    tuned = base.with_values(record.result["best"]["values"], source="the tuned design")
+    tuned = record.tuned()
     out = {}
     for k in flights:
         i = table["flight"].index(k)

@@ -39,7 +39,7 @@ from ..campaign.parallel import run_campaign
 from ..campaign.results import chunk_table
 from ..campaign.sampling import plan_flights
 from ..errors import ParameterError
-from ..scenario.loader import nested
+from ..scenario.loader import nested, to_yaml
 from .evaluate import (Executor, campaign_text, candidate_campaign, design_summary,
                        fly_chunk, min_margin, score)
 from .optimiser import CmaSearch
@@ -322,7 +322,7 @@ def write_record(spec, store, result, base):
               for name, path in result["validation"].items()}
     write_csv(store.path / "validation.csv",
               paired_columns(spec, tables[PAPER], tables["tuned"]))
-    tuned = base.with_values(best.values, source="the tuned design")
+    tuned = candidate_campaign(spec, best.values, f"c{best.label}").base_scenario()
     search = result["search"]
     record = {
         "name": spec.name,
@@ -339,6 +339,8 @@ def write_record(spec, store, result, base):
         "designs": {PAPER: _plain(design_summary(base)),
                     "tuned": _plain(design_summary(tuned))},
         "scenario_file": f"{spec.name}_tuned.yaml",
+        # resolved as the candidate's flights were: the base file with the values
+        "tuned_scenario": yaml.safe_load(to_yaml(tuned)),
     }
     (store.path / "result.yaml").write_text(yaml.safe_dump(record, sort_keys=False,
                                                            width=100))
@@ -400,7 +402,10 @@ def paired_columns(spec, first, second):
 
 def scenario_file_text(spec, values, comments):
     """The tuned design as a scenario file: ``base`` (the tuning's), a description, and
-    the searched keys' sections (``design:``, ``filter:``, ``path:``)."""
+    the searched keys' sections (``design:``, ``filter:``, ``path:``). It resolves as a
+    candidate's flights did (the base file with the values as overrides): a key that
+    follows a searched one (``disturbance.t_N`` follows ``path.t_N``) follows it here
+    too."""
     lines = [f"# {c}" for c in comments]
     base = Path(spec.base)
     body = {"base": str(base.resolve()) if base.suffix in (".yaml", ".yml") else spec.base,
