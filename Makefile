@@ -23,7 +23,7 @@ build: $(STAMP)
 	@tail -n 1 log/colcon-build.txt
 	@# Compile the kernels into their on-disk cache now (or load them: a second run with
 	@# nothing changed takes a second), so that no node or test compiles at start-up.
-	@$(ENV) python -m swqa_core.jit --if-needed
+	@$(ENV) python -m swqa_core.cli.kernels --if-needed
 
 # The main job: the paper's take-off (S2) through the ROS graph, recorded, summarised.
 demo: setup

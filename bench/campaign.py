@@ -138,7 +138,7 @@ def main():
 
         # -- the compile, apart ---------------------------------------------------------
         cold = Tree("new, empty cache", ROOT, cache=scratch / "numba-cache")
-        wall, out = cold.run(["-m", "swqa_core.jit"])
+        wall, out = cold.run(["-m", "swqa_core.cli.kernels"])
         print(f"compile: {wall:.1f} s for every kernel into an empty cache (a fresh clone's "
               f"`make setup` does it once): {out.strip()}")
         first = [float(new.run(["-c", _FIRST_KERNEL])[1]) for _ in rounds]

@@ -46,7 +46,11 @@ def load_kernels():
     except ImportError:
         return 0.0
     jit.compiled()
-    jit.warm_up()
+    try:
+        from swqa_core.cli.kernels import warm_up
+    except ImportError:                       # a tree of before the warm-up's own module
+        warm_up = jit.warm_up
+    warm_up()
     return time.perf_counter() - started
 
 

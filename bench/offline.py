@@ -2,7 +2,7 @@
 control at 200 Hz) over 20 runs, and runs per second. The design is made once and is not
 timed; the plant and the controller are (the path's tick samples are computed once per
 path and clock, in the warm-up run). The first run, which loads the compiled kernels
-from their cache on disk (or compiles them: ``python -m swqa_core.jit``), is timed apart.
+from their cache on disk (or compiles them: ``python -m swqa_core.cli.kernels``), is timed apart.
 
     python bench/offline.py [--runs 20] [--scenario S2]
 """

@@ -14,6 +14,7 @@ import yaml
 from graph_helpers import wait_for_output
 from metric_checks import metric_differences
 from swqa_core.analysis.metrics import scenario_metrics
+from swqa_core.control.lq_bj import control_law
 from swqa_core.scenario import load_scenario
 from swqa_core.sim.simulate import simulate
 from swqa_graph.domains import domain_lease
@@ -140,7 +141,7 @@ def test_runner_flies_a_swapped_controller(tmp_path):
     assert proc.returncode == 8 and "outcome: fell" in proc.stdout, proc.stdout[-2000:]
     sc = load_scenario("S1")
     path = sc.reference_path()
-    law = sc.controller_design(path).control_law(1.0 / sc.simulation.control_rate)
+    law = control_law(sc.controller_design(path), 1.0 / sc.simulation.control_rate)
     law.gain = np.zeros((2, 6))          # the design with F = 0 (the filter is off in S1)
     offline = scenario_metrics(simulate(sc, path=path, law=law).record, sc)
     assert offline["outcome"] == "fell"

@@ -320,8 +320,13 @@ def test_the_shipped_example_is_current():
         assert key.of(tuned) == value, key.key
     expected = record.tuned().flat()               # as the tuned design's flights flew
     aside = ("name", "description", *spec.overrides)      # the file is the design alone
-    assert {k: v for k, v in tuned.items() if k not in aside} == \
-        {k: v for k, v in expected.items() if k not in aside}
+
+    def flown(k):        # the baselines' own sections (their defaults move) do not
+        return k not in aside and not k.startswith(   # shape an lq flight
+            ("controller.px4.", "controller.ardupilot."))
+    assert tuned["controller.law"] == expected["controller.law"] == "lq"
+    assert {k: v for k, v in tuned.items() if flown(k)} == \
+        {k: v for k, v in expected.items() if flown(k)}
     assert refly(record) == []
 
 

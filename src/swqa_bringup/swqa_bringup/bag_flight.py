@@ -10,7 +10,7 @@ to read them against (``--scenario``).
 import numpy as np
 import yaml
 
-from swqa_core.analysis.metrics import REF_FIELDS, FlightRecord
+from swqa_core.sim.record import REF_FIELDS, FlightRecord
 from swqa_core.design.reference import MESSAGE_FIELDS
 from swqa_core.errors import ParameterError
 from swqa_core.scenario import load_scenario

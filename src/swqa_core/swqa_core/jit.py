@@ -23,7 +23,7 @@ The machine code is cached on disk (``cache_directory``), one entry per kernel a
 argument types, keyed by the digest of the sources of every kernel module together
 (``KERNEL_MODULES``): numba's own key is the source of the function's own file only, so
 a change to a kernel in another file that it calls would leave a stale entry; here any
-change to any kernel module recompiles them all. ``python -m swqa_core.jit`` compiles
+change to any kernel module recompiles them all. ``python -m swqa_core.cli.kernels`` compiles
 or loads every kernel the project calls (``make setup`` runs it), and prints the time.
 ``NUMBA_DISABLE_JIT=1`` runs the kernels as the Python they are (slow, for debugging
 and for tests that patch ``math``).
@@ -34,13 +34,11 @@ import hashlib
 import importlib
 import os
 import shutil
-import sys
 import threading
-import time
 from pathlib import Path
 
 __all__ = ["kernel", "Kernel", "prange", "compiled", "cache_directory", "KERNEL_MODULES",
-           "kernel_digest", "source_digest", "warm_up"]
+           "kernel_digest", "source_digest", "WARM_MARKER", "prune_caches"]
 
 # The modules that define kernels (relative to the package): their sources together
 # key the cache. tests/test_jit.py checks that every module using @kernel is listed.
@@ -209,44 +207,10 @@ def _cache_class():
     return KernelCache
 
 
-def warm_up():
-    """Compile (or load from the cache) every kernel with the argument types the project
-    calls it with: fly a short flight of every plant model and compiled law offline, in
-    a batch and through the scalar calls of the nodes. Returns the wall time [s]."""
-    started = time.perf_counter()
-    from .sim.closed_loop import warm_up as fly_everything
-    fly_everything()
-    return time.perf_counter() - started
+WARM_MARKER = "warm"    # written into the cache directory once every kernel was flown there
 
 
-_WARM = "warm"          # written into the cache directory once warm_up has run there
-
-
-def main(argv=None):
-    import argparse
-    parser = argparse.ArgumentParser(
-        prog="python -m swqa_core.jit",
-        description="Compile every kernel into the on-disk cache (or load it from there).")
-    parser.add_argument("--if-needed", action="store_true",
-                        help="do nothing if warm_up has filled the cache of these sources")
-    args = parser.parse_args(argv)
-    marker = cache_directory() / _WARM
-    if args.if_needed and marker.is_file():
-        print(f"swqa_core kernels: cached in {cache_directory()}")
-        return 0
-    started = time.perf_counter()
-    compiled()
-    warm_up()
-    marker.parent.mkdir(parents=True, exist_ok=True)
-    marker.write_text("")
-    stale = _prune(cache_directory())
-    print(f"swqa_core kernels: {time.perf_counter() - started:.1f} s to compile or load "
-          f"every kernel, cache {cache_directory()}"
-          + (f" ({stale} caches of earlier sources removed)" if stale else ""))
-    return 0
-
-
-def _prune(directory):
+def prune_caches(directory):
     """Remove the caches of other sources beside ``directory`` in this package's own
     __pycache__ (never under a shared $NUMBA_CACHE_DIR); returns how many."""
     if directory.parent != _PACKAGE / "__pycache__":
@@ -255,7 +219,3 @@ def _prune(directory):
     for d in stale:
         shutil.rmtree(d, ignore_errors=True)
     return len(stale)
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -29,7 +29,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..analysis.metrics import REF_FIELDS, flight_metrics, scenario_metrics
+from ..analysis.metrics import flight_metrics, scenario_metrics
+from ..sim.record import REF_FIELDS
 from ..analysis.outcome import REFUSED, criterion_columns, describe
 from ..batch import stack
 from ..control.factory import make_controller

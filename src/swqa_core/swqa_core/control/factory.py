@@ -21,6 +21,7 @@ from ..schema import ConstraintError, param, section
 from .ardupilot import ArduPilotConfig, ArduPilotTailsitterTransition
 from .fixed_wing import AIRSPEED_TARGETS
 from .px4 import Px4Config, Px4FrontTransition
+from .lq_bj import control_law
 from .trim import TrimLaw
 
 __all__ = ["ControllerConfig", "make_controller", "LAWS", "BASELINES", "VARIANTS",
@@ -101,7 +102,7 @@ def make_controller(scenario, control_period=None, design=None):
         control_period = 1.0 / scenario.simulation.control_rate
     c = scenario.controller
     if c.law == "lq":
-        return (design or scenario.controller_design()).control_law(control_period)
+        return control_law(design or scenario.controller_design(), control_period)
     if c.law == "trim":
         return TrimLaw(control_period)
     law = Px4FrontTransition if c.law == "px4" else ArduPilotTailsitterTransition

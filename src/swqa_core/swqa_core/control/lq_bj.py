@@ -24,16 +24,16 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import ParameterError
+from ..design.beard_jones import FRAME_SWITCH_POLICIES
 from ..design.linear_model import output_matrix
 from ..jit import kernel
 from ..model.dynamics import wrap_angle
 from .base import Command, Controller
 
-__all__ = ["ControlLaw", "LQCommand", "LQDetails", "ControlOutput", "incremental_state",
+__all__ = ["ControlLaw", "control_law", "LQCommand", "LQDetails", "ControlOutput", "incremental_state",
            "FRAME_SWITCH_POLICIES", "LAW", "LAW_STATE", "REFERENCE", "COMMAND",
            "OPEN_LOOP", "LQ", "control_step", "dot", "reference_row", "command_of"]
 
-FRAME_SWITCH_POLICIES = ("keep", "rotate")
 OPEN_LOOP, LQ = 0, 1                # LAW["kind"]: the trim law (u = 0), or (IV.1)
 
 # A compiled law: its kind, the Beard-Jones filter on, the frame switch ``rotate``, and
@@ -230,6 +230,20 @@ def command_of(values, ref, kind):
                       ("rejection", v[4], v[5])),
                      "track", LQDetails(np.array(v[6:12]), np.array(v[12:18]), ref.interval,
                                         feedback, rejection))
+
+
+def control_law(design, control_period):
+    """A fresh ControlLaw stepper (filter state zero) flying ``design`` (a
+    design.controller_design.ControllerDesign) at ``control_period`` [s]. The filter's
+    discretization at that period is computed once per design: the law built first is
+    kept in the design and copied."""
+    laws = design.laws
+    if control_period not in laws:
+        laws[control_period] = ControlLaw(
+            design.gain, control_period,
+            design.bj_filter if design.filter_config.enabled else None,
+            design.filter_config.frame_switch)
+    return laws[control_period].copy()
 
 
 class ControlLaw(Controller):

@@ -17,6 +17,10 @@ import numpy as np
 from ..errors import DesignError
 from .linear_model import output_matrix
 
+# What becomes of the filter's state when the frame Theta-bar_k switches (docs/design.md):
+# kept as it is (the paper's literal reading) or its x^/z^ pairs rotated into the new frame.
+FRAME_SWITCH_POLICIES = ("keep", "rotate")
+
 __all__ = ["BeardJonesGains", "BeardJonesFilter", "coefficients_from_poles",
            "design_beard_jones", "designed_poles", "GAIN_SOURCES"]
 

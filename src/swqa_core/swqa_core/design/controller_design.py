@@ -11,9 +11,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .beard_jones import (GAIN_SOURCES, BeardJonesGains, coefficients_from_poles,
-                          design_beard_jones, designed_poles)
-from ..control.lq_bj import FRAME_SWITCH_POLICIES, ControlLaw
+from .beard_jones import (FRAME_SWITCH_POLICIES, GAIN_SOURCES, BeardJonesGains,
+                          coefficients_from_poles, design_beard_jones, designed_poles)
 from ..errors import ParameterError
 from .linear_model import DESIGN_MODELS, input_matrix, model_matrices
 from .lq_design import check_stability, lq_design, stability_margins
@@ -86,22 +85,13 @@ class ControllerDesign:
     bj_filter: object = None
     config: DesignConfig = field(default_factory=DesignConfig)
     filter_config: FilterConfig = field(default_factory=FilterConfig)
-    # The law of each control period (its filter discretized once): control_law copies it.
-    _laws: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+    # The law of each control period (its filter discretized once), built by
+    # control.lq_bj.control_law, which hands out copies of it.
+    laws: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
     def gain(self):
         return self.design.gain
-
-    def control_law(self, control_period):
-        """A fresh ControlLaw stepper (filter state zero) with this design (the filter's
-        discretization at ``control_period`` computed on the first call)."""
-        if control_period not in self._laws:
-            self._laws[control_period] = ControlLaw(
-                self.gain, control_period,
-                self.bj_filter if self.filter_config.enabled else None,
-                self.filter_config.frame_switch)
-        return self._laws[control_period].copy()
 
 
 def design_controller(path, config=DesignConfig(), filter_config=FilterConfig(), enforce=True):

@@ -36,7 +36,7 @@ from ..model.wind import wind_at
 from .plant import REPORT, advance_period
 
 __all__ = ["SERIES_COLUMNS", "DETAIL_COLUMNS", "FlownFlights", "fly_flight", "fly_flights",
-           "reference_rows", "warm_up"]
+           "reference_rows"]
 
 # The series of every tick (8, F, n+1): the command as the actuators held it (the last
 # one: its limits only), the wind, the command as the law asked, the actual thrust the
@@ -291,51 +291,3 @@ def fly_flights(plants, laws, references, control_rate, details=False, threads=1
             plant.sensors.tick = ticks
             law.state[0] = args[11][k]
     return FlownFlights(states, series, kept if details else None)
-
-
-def warm_up():
-    """Compile (or load) every kernel with the argument types the project calls it with:
-    a short flight of every plant model under the lq and trim laws offline and in a
-    batch (serial and parallel), and the scalar calls of the nodes and of the design."""
-    import math
-
-    from ..control.lq_bj import incremental_state
-    from ..model.aero import paper_coefficients, stall_blend, stall_coefficients
-    from ..model.dynamics import rk4_hold, wrap_angle
-    from ..scenario import load_scenario
-    from .plant import PlantSimulator, initial_state
-    from .simulate import simulate
-
-    short = {"simulation.duration": 0.02}
-    for name, law in (("S2_real", "lq"), ("S2", "lq"), ("S2_real", "trim")):
-        sc = load_scenario(name, {**short, "controller.law": law})
-        record = simulate(sc).record
-        sc.model().air_data(tuple(record.state[:, i] for i in range(6)),    # the metrics'
-                            (record.wind[:, 0], record.wind[:, 1]) if record.wind is not None
-                            else (0.0, 0.0))
-    sc = load_scenario("S2_real", short)
-    path = sc.reference_path()
-    refs = [path.sample(sc.simulation.tick_time(i)) for i in range(sc.simulation.control_steps + 1)]
-    rows = reference_rows(refs)
-    design = sc.controller_design(path)
-    for threads in (1, 2):
-        plants = [PlantSimulator(sc, initial_state(refs[0])) for _ in range(2)]
-        fly_flights(plants, [design.control_law(0.005)] * 2, [rows] * 2,
-                    sc.simulation.control_rate, threads=threads)
-    plant = PlantSimulator(sc, initial_state(refs[0]))          # the plant node's calls
-    law = design.control_law(0.005)                              # the controller node's
-    for n in range(2):
-        t = sc.simulation.tick_time(n)
-        command = law.step(t, plant.measure(n), refs[n])
-        plant.advance(t, command.thrust, command.moment)
-        plant.air_data(t), plant.wind_at(t), plant.disturbance_at(t)
-        plant.wind.stages(t, 1), plant.wind.deterministic(t)
-    plant.actuators.apply(1.0, 0.0)
-    model = sc.design_model()
-    model.forces(1.0, 0.1), model.force_derivatives(1.0, 0.1)
-    model.derivative(plant.state, 1.0, 0.0)
-    rk4_hold(model, plant.state, 0.0, 1.0, 0.0, None, 1e-3, 1)
-    incremental_state(plant.state, refs[0])
-    wrap_angle(math.pi), stall_blend(0.1, 0.2, 50.0)
-    coef = sc.aircraft.aero.per_radian()
-    paper_coefficients(0.1, coef), stall_coefficients(0.1, (coef, 0.2, 50.0, 0.25))

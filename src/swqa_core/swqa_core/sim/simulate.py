@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..analysis.metrics import REF_FIELDS, FlightRecord
+from .record import REF_FIELDS, FlightRecord
 from ..control.factory import make_controller
 from ..control.lq_bj import LQ, OPEN_LOOP, REFERENCE, command_of
 from .closed_loop import DETAIL_COLUMNS, SERIES_COLUMNS, fly_flights
