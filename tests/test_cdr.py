@@ -98,3 +98,29 @@ def test_codec_reads_the_scenario_string():
     """The recorder reads /swqa/scenario (std_msgs/String) with the same codec."""
     text = "name: S2\npath: {t_N: 5.0}\n" + "x" * 1000
     assert CdrCodec(String).decode(serialize_message(String(data=text))).data == text
+
+
+def test_the_status_constants_are_the_cores_laws_and_phases():
+    """ControllerStatus.law and .phase carry the core's names: the message's LAW_* and
+    PHASE_* constants are exactly swqa_core's LAWS and PHASES, and a status built by
+    the controller's conversion carries one of them."""
+    from swqa_msgs.msg import ControllerStatus
+    from swqa_core.control.base import PHASES
+    from swqa_core.control.factory import LAWS
+    from swqa_core.scenario import load_scenario
+    from swqa_graph.conversions import STATUS_CODEC, status_record
+
+    def constants(prefix):
+        return {getattr(ControllerStatus, n) for n in dir(ControllerStatus)
+                if n.startswith(prefix) and n.isupper()}
+
+    assert constants("LAW_") == set(LAWS)
+    assert constants("PHASE_") == set(PHASES)
+    sc = load_scenario("S2")
+    from swqa_core.control.factory import make_controller
+    law = make_controller(sc, 1.0 / sc.simulation.control_rate)
+    ref = sc.reference_path().sample(0.0)
+    cmd = law.step(0.0, (0.0, 0.0, 0.0, -1.0, 1.5707963267948966, 0.0), ref)
+    record = STATUS_CODEC.decode(STATUS_CODEC.encode(
+        status_record(cmd, 0, 0.0, sc.controller.law, 0.0)))
+    assert record.law == ControllerStatus.LAW_LQ and record.phase == ControllerStatus.PHASE_TRACK

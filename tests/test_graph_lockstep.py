@@ -108,6 +108,15 @@ def test_plant_models_fly_the_offline_numbers(graph, probe, name):
         assert np.max(np.abs(m - offline.record.state)) > 1e-4
     held = np.array([x.thrust for x in states[1:]])
     assert np.max(np.abs(held - np.array([p.thrust for p in offline.periods]))) <= 1e-9
+    # State 0 follows no period: its input fields say so (NaN), none reads as 0 N.
+    first = states[0]
+    assert first.sequence == 0
+    assert all(np.isnan(getattr(first, f)) for f in (
+        "thrust", "pitch_moment", "commanded_thrust", "commanded_pitch_moment",
+        "actual_thrust", "actual_pitch_moment")), first
+    if offline.record.actual_thrust is not None:    # the body's thrust, from t_1 on
+        actual = np.array([x.actual_thrust for x in states[1:]])
+        assert np.max(np.abs(actual - offline.record.actual_thrust[1:])) <= 1e-9
 
 
 def test_a_baseline_reports_its_abort(graph, probe):

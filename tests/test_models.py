@@ -116,6 +116,31 @@ def test_flat_plate_and_paper_limits():
         assert stall_coefficients(a, STALL) == pytest.approx(paper, abs=1e-3)
 
 
+@pytest.mark.parametrize("deg", [-147.0, -60.0, 5.0, 90.0])
+def test_the_arm_transfers_the_normal_force_in_stall_and_the_lift_in_the_paper(deg):
+    """(II.2) moves the lift alone through c(h - h0); the stall model, at any alpha, the
+    aerodynamic force's component normal to the chord, L cos(a) + D sin(a)."""
+    theta = math.radians(deg)                 # level velocity: alpha = theta
+    state = (0.0, 0.0, 6.0, 0.0, theta, 0.0)
+    thrust, moment = 3.0, 0.01
+    for aero in ("paper", "stall"):
+        model = LongitudinalModel(AircraftParams(), AeroConfig(model=aero))
+        p = model.params
+        air = model.air_data(state)
+        assert air.alpha == pytest.approx(theta, abs=1e-15)
+        normal = air.lift if aero == "paper" else (air.lift * math.cos(theta)
+                                                   + air.drag * math.sin(theta))
+        arm = p.mean_chord * (p.cg_location - p.aero_center)
+        expected = (moment + air.moment + arm * normal) / p.inertia_y
+        assert model.derivative(state, thrust, moment)[5] == pytest.approx(expected,
+                                                                           rel=1e-13)
+    lift_only = (moment + air.moment + arm * air.lift) / p.inertia_y
+    if abs(deg) > 30:                         # the drag's part: not small past the stall
+        assert abs(expected - lift_only) * p.inertia_y > 1e-3
+    if deg == -147.0:                         # larger than the wing's own moment there
+        assert abs(expected - lift_only) * p.inertia_y > abs(air.moment)
+
+
 @pytest.mark.parametrize("aero", ["paper", "stall"])
 def test_wind_equal_to_the_velocity_gives_no_aerodynamic_force(aero):
     model = LongitudinalModel(AircraftParams(), AeroConfig(model=aero))

@@ -110,8 +110,12 @@ def plant_state_record(sequence, t, state, air, wind, period, disturbance, healt
         thrust_rate_limited=p.thrust_rate_limited, moment_rate_limited=p.moment_rate_limited)
 
 
-# Tick 0 follows no period: no command held yet.
-_NO_PERIOD = PeriodReport(0.0, 0.0, False, 0.0, 0.0, 0.0, 0.0, False, False, False, False)
+# Tick 0 follows no period: no command was held, and the one the body feels from t_0 on
+# is not known yet (it answers this very state). Its input fields are NaN, not a value
+# that reads as a thrust of 0 N; its flags false.
+_NAN = float("nan")
+_NO_PERIOD = PeriodReport(_NAN, _NAN, False, _NAN, _NAN, _NAN, _NAN, False, False, False,
+                          False)
 
 
 def plant_state_cdr(*args):

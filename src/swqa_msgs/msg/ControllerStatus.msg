@@ -3,12 +3,26 @@
 
 uint8 STATE_SIZE = 6
 
+# The values of law (controller.law; swqa_core.control.factory.LAWS)
+string LAW_LQ = "lq"
+string LAW_TRIM = "trim"
+string LAW_PX4 = "px4"
+string LAW_ARDUPILOT = "ardupilot"
+# The values of phase (swqa_core.control.base.PHASES)
+string PHASE_TRACK = "track"
+string PHASE_OPEN_LOOP = "open_loop"
+string PHASE_HOVER = "hover"
+string PHASE_TRANSITION = "transition"
+string PHASE_FIXED_WING = "fixed_wing"
+string PHASE_BACK_TRANSITION = "back_transition"
+string PHASE_ABORT = "abort"
+
 std_msgs/Header header        # stamp: sim time of the state answered
 uint64 sequence               # [-] sequence number of the MeasuredState answered
 
 # Every law
-string law                    # [-] controller.law: lq | trim | px4 | ardupilot
-string phase                  # [-] track (lq) | open_loop (trim) | hover | transition | fixed_wing | abort
+string law                    # [-] controller.law: one of LAW_*
+string phase                  # [-] one of PHASE_*: track (lq), open_loop (trim), the baselines' others
 string event                  # [-] why the last phase change happened ("" before any, or none)
 float64 compute_time          # [s] wall time of this controller step
 

@@ -25,7 +25,8 @@ float64 aero_moment           # [N m] M(V, alpha), about the quarter chord
 float64 wind_x                # [m/s] w_x, air-mass velocity along X at t
 float64 wind_z                # [m/s] w_z, along Z (down) at t
 
-# Input over the period that ended at t
+# Input over the period that ended at t (NaN at sequence 0: no period has ended, and the
+# command the body feels from t_0 on answers this state; offline records it at t_0)
 float64 thrust                # [N] F held over the period (after limits and rate limits)
 float64 pitch_moment          # [N m] Tq held over the period
 float64 commanded_thrust      # [N] F as the controller asked for that period

@@ -9,7 +9,8 @@ and its time derivative is ``LongitudinalModel.derivative(s, F, Tq, dx, dz, wx, 
 
     d2X/dt2 = -(cos G D + sin G L)/m + F cos(Theta)/m + dx
     d2Z/dt2 = -(-sin G D + cos G L)/m + g - F sin(Theta)/m + dz
-    d2Theta/dt2 = (Tq + M + c(h - h0) L) / I_y
+    d2Theta/dt2 = (Tq + M + c(h - h0) N) / I_y
+
 
 with the air-relative velocity v_a = (dX/dt - wx, dZ/dt - wz) of the wind (wx, wz) [m/s]
 (swqa_core.model.wind), V = |v_a|, G = atan2(-v_a,z, v_a,x) its flight-path angle and
@@ -18,6 +19,12 @@ v_a. L = q S C_L, D = q S C_D, M = q S c C_M, q = rho V^2 / 2, with the coeffici
 the ``aero`` model (swqa_core.model.aero). In still air (w = 0) this is (II.1)-(II.2)
 exactly. The disturbance (dx, dz) [m/s^2] is an acceleration added to the right side of
 (II.1).
+
+N is the force the arm c(h - h0) along the chord transfers from the quarter chord to the
+c.g.: its component normal to the chord, N = L cos(alpha) + D sin(alpha). (II.2) writes
+N = L, its small-alpha form, and the ``paper`` aerodynamics keeps it, bit for bit; the
+``stall`` aerodynamics, which flies at any alpha, takes the normal force itself
+(docs/models.md, "The moment of the aerodynamic force about the c.g.").
 
 The formulas are kernels (swqa_core.jit) of an ``AIRFRAME`` record, the aircraft's
 constants (``LongitudinalModel.record``): ``accelerations`` (the hot path: four calls
@@ -34,7 +41,7 @@ import numpy as np
 from ..batch import ARRAY, SCALAR, stack
 from ..errors import ParameterError
 from ..jit import kernel
-from .aero import AERO, AeroConfig, aero_record, coefficients, paper_coefficients
+from .aero import AERO, STALL, AeroConfig, aero_record, coefficients, paper_coefficients
 
 __all__ = ["LongitudinalModel", "AeroSample", "AIRFRAME", "FORCING", "rk4_hold",
            "rk4_period", "accelerations", "air_data", "angle_of_attack", "forces",
@@ -135,12 +142,15 @@ def accelerations(airframe, x_dot, z_dot, theta, theta_dot, thrust, moment, dist
     qs = airframe["half_rho_s"] * v2
     c_l, c_d, c_m = coefficients(alpha, airframe["aero"])
     lift, drag, aero_m = qs * c_l, qs * c_d, qs * airframe["chord"] * c_m
+    normal = lift                # (II.2): the lift alone through the arm c(h - h0)
+    if airframe["aero"]["model"] == STALL:
+        normal = lift * math.cos(alpha) + drag * math.sin(alpha)   # at any alpha
     inv_m = airframe["inverse_mass"]
     f_m = thrust * inv_m
     return (-(cos_g * drag + sin_g * lift) * inv_m + f_m * math.cos(theta) + dist_x,
             -(-sin_g * drag + cos_g * lift) * inv_m + airframe["gravity"]
             - f_m * math.sin(theta) + dist_z,
-            (moment + aero_m + airframe["arm"] * lift) * airframe["inverse_inertia_y"])
+            (moment + aero_m + airframe["arm"] * normal) * airframe["inverse_inertia_y"])
 
 
 @kernel
