@@ -42,7 +42,7 @@ from .results import CampaignDirectory
 
 __all__ = ["wilson_interval", "upper_bound_no_events", "rank_correlation", "summary",
            "summary_lines", "rates_table", "write_report", "figures", "REPORT_METRICS",
-           "Z95"]
+           "Z95", "rate", "rate_text"]
 
 Z95 = 1.959963984540054
 # The metrics of the distributions table, with units.
@@ -90,8 +90,9 @@ def rank_correlation(x, y):
     return rho, math.tanh(z - half), math.tanh(z + half)
 
 
-def _rate(k, n):
-    """{count, n, rate, interval, upper}: the rate of k events in n flown flights."""
+def rate(k, n):
+    """{count, n, rate, interval, upper} of k events in n flown flights (upper: the
+    one-sided 95 % bound, when k = 0)."""
     if n == 0:
         return {"count": k, "n": 0, "rate": math.nan, "interval": (math.nan, math.nan),
                 "upper": math.nan}
@@ -144,7 +145,7 @@ def summary(directory):
     for reasons in data["reasons"][~flew]:
         kind = reasons.split(":")[0]
         refusals[kind] = refusals.get(kind, 0) + 1
-    rates = {c: _rate(int((outcome[flew] == c).sum()), flown) for c in OUTCOMES}
+    rates = {c: rate(int((outcome[flew] == c).sum()), flown) for c in OUTCOMES}
     reasons = {}
     for criteria in data["criteria"][flew]:
         for name in filter(None, criteria.split(",")):
@@ -160,7 +161,7 @@ def summary(directory):
         rows = []
         for label, mask in _bins(data[c][flew], kinds[c]):
             got = outcome[flew][mask]
-            rows.append((label, {k: _rate(int((got == k).sum()), int(mask.sum()))
+            rows.append((label, {k: rate(int((got == k).sum()), int(mask.sum()))
                                  for k in OUTCOMES}))
         bins[c] = rows
     varied = numeric + other

@@ -40,7 +40,8 @@ from ..scenario.config_paths import resolve_config_path
 from ..scenario.loader import load_scenario, scenario_keys
 
 __all__ = ["Distribution", "CampaignSpec", "load_campaign", "campaign_from_mapping",
-           "DISTRIBUTIONS", "resolve_campaign_path", "MAX_FLIGHTS", "MAX_CHUNKS", "MAX_SEED"]
+           "read_file_mapping", "DISTRIBUTIONS", "resolve_campaign_path", "MAX_FLIGHTS",
+           "MAX_CHUNKS", "MAX_SEED"]
 
 DISTRIBUTIONS = ("uniform", "normal", "choice", "grid")
 # At most this many flights per campaign (grid cells x flights). The driver holds one
@@ -148,22 +149,29 @@ def resolve_campaign_path(name_or_path):
     return resolve_config_path("campaigns", name_or_path)
 
 
-def load_campaign(name_or_path):
-    """The CampaignSpec of a campaign file (a path, or a name under config/campaigns/)."""
-    path = resolve_campaign_path(name_or_path)
+def read_file_mapping(path, what):
+    """The mapping of a campaign-like YAML file (``what``: 'campaign', 'tuning'), its
+    ``base`` made a path when it names a file beside it, its ``name`` the file's stem by
+    default; a file that is not a YAML mapping is refused naming it."""
     try:
         mapping = yaml.safe_load(path.read_text())
     except yaml.YAMLError as exc:
-        raise ParameterError(f"campaign {path} is not valid YAML: {exc}") from None
+        raise ParameterError(f"{what} {path} is not valid YAML: {exc}") from None
     if not isinstance(mapping, dict):
-        raise ParameterError(f"campaign {path} must hold a mapping")
+        raise ParameterError(f"{what} {path} must hold a mapping")
     base = mapping.get("base")
     if isinstance(base, str):
         near = path.parent / base
         if near.suffix in (".yaml", ".yml") and near.is_file():
             mapping = dict(mapping, base=str(near))
     mapping.setdefault("name", path.stem)
-    return campaign_from_mapping(mapping, source=str(path))
+    return mapping
+
+
+def load_campaign(name_or_path):
+    """The CampaignSpec of a campaign file (a path, or a name under config/campaigns/)."""
+    path = resolve_campaign_path(name_or_path)
+    return campaign_from_mapping(read_file_mapping(path, "campaign"), source=str(path))
 
 
 def campaign_from_mapping(mapping, source="mapping", base=None):

@@ -24,7 +24,7 @@ import math
 import numpy as np
 
 from ..analysis.outcome import OUTCOMES, REFUSED
-from ..campaign.report import Z95, upper_bound_no_events, wilson_interval
+from ..campaign.report import Z95, rate, rate_text
 
 __all__ = ["mcnemar_exact", "rate", "paired_outcomes", "paired_metric", "rate_text"]
 
@@ -36,26 +36,6 @@ def mcnemar_exact(b, c):
         return 1.0
     tail = sum(math.comb(n, i) for i in range(min(b, c) + 1)) / 2.0 ** n
     return min(1.0, 2.0 * tail)
-
-
-def rate(k, n):
-    """{count, n, rate, interval, upper} of k events in n flights (upper: the one-sided
-    95 % bound, when k = 0)."""
-    if n == 0:
-        return {"count": k, "n": 0, "rate": math.nan, "interval": (math.nan, math.nan),
-                "upper": math.nan}
-    return {"count": k, "n": n, "rate": k / n, "interval": wilson_interval(k, n),
-            "upper": upper_bound_no_events(n) if k == 0 else None}
-
-
-def rate_text(r):
-    """'k/n = p% [lo - hi]', or with no event 'k/n (< u%)'."""
-    if not r["n"]:
-        return "-"
-    if r["count"] == 0:
-        return f"0/{r['n']} (< {r['upper']:.1%})"
-    lo, hi = r["interval"]
-    return f"{r['count']}/{r['n']} = {r['rate']:.1%} [{lo:.1%} - {hi:.1%}]"
 
 
 def paired_outcomes(first, second):

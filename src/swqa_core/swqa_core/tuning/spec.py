@@ -37,11 +37,9 @@ Every error is a ParameterError naming the file and the field.
 import math
 from dataclasses import dataclass, field
 
-import yaml
-
 from ..campaign.engine import METRICS
 from ..campaign.sampling import flight_seed
-from ..campaign.spec import campaign_from_mapping
+from ..campaign.spec import campaign_from_mapping, read_file_mapping
 from ..errors import ParameterError
 from ..scenario.config_paths import config_dir, resolve_config_path
 from ..scenario.loader import scenario_keys
@@ -199,19 +197,7 @@ def resolve_tuning_path(name_or_path):
 def load_tuning(name_or_path):
     """The TuningSpec of a tuning file (a path, or a name under config/tuning/)."""
     path = resolve_tuning_path(name_or_path)
-    try:
-        mapping = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise ParameterError(f"tuning {path} is not valid YAML: {exc}") from None
-    if not isinstance(mapping, dict):
-        raise ParameterError(f"tuning {path} must hold a mapping")
-    base = mapping.get("base")
-    if isinstance(base, str):
-        near = path.parent / base
-        if near.suffix in (".yaml", ".yml") and near.is_file():
-            mapping = dict(mapping, base=str(near))
-    mapping.setdefault("name", path.stem)
-    return tuning_from_mapping(mapping, source=str(path))
+    return tuning_from_mapping(read_file_mapping(path, "tuning"), source=str(path))
 
 
 def tuning_from_mapping(mapping, source="mapping"):
