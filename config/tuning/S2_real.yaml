@@ -15,7 +15,7 @@ vary:
   wind.dryden.sigma_u: {uniform: [-0.5, 0.5], relative: true}
   wind.dryden.sigma_w: {uniform: [-0.5, 0.5], relative: true}
   sensors.noise: {uniform: [-0.5, 0.5], relative: true}     # scales all six channels
-training: {flights: 200, seed: 21}       # every candidate flies these 200 flights
+training: {flights: 1000, seed: 21}      # every candidate flies these 1000 flights
 validation: {flights: 1000, seed: 22, chunk: 250}    # held out: never seen by the search
 search:
   # (IV.3): Q0 and R scaled together give the same F and the same sign of every
