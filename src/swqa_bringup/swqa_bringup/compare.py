@@ -13,6 +13,16 @@ too (swqa-run's run_scenario, bags in DIR/bags) and reports, per pair, the large
 difference between the graph's metrics and the offline ones. ``--update-doc`` rewrites
 the generated blocks of docs/baselines.md (the table, and each departure of a
 baseline's path preset back to its autopilot's default).
+
+    swqa-compare --campaign [--laws ...] [--scenarios S2 S2_gust S2_stall S2_real]
+                 [--flights 200] [--processes 2] [--campaign-dir DIR]
+                 [--update-doc docs/baselines.md]
+
+``--campaign`` flies every law over every scenario as a campaign of ``--flights``
+flights, the same flights for every law (swqa_core.analysis.campaign_comparison), into
+DIR/<scenario>/<law> (default docs/baselines/campaigns; a campaign already on disk is
+not flown again), prints the paired comparison and, with ``--update-doc``, rewrites its
+generated blocks of docs/baselines.md from the stored tables alone.
 """
 
 import argparse
@@ -23,7 +33,8 @@ from pathlib import Path
 
 from swqa_core.analysis.comparison import (LAWS, SCENARIOS, blocks, compare, figures,
                                            sensitivity, table)
-from swqa_core.analysis.docblocks import update_blocks
+from swqa_core.analysis import campaign_comparison as campaigns
+from swqa_core.analysis.docblocks import print_blocks, update_blocks
 from swqa_core.analysis.transition import transition_metrics
 from swqa_core.errors import SwqaError
 
@@ -62,6 +73,35 @@ def graph_differences(results, out, say=print):
     return diffs
 
 
+def _campaigns(args, parser):
+    """swqa-compare --campaign (module docstring)."""
+    laws = args.laws if args.laws != list(LAWS) else list(campaigns.LAWS)
+    scenarios = (args.scenarios if args.scenarios != list(SCENARIOS)
+                 else list(campaigns.SCENARIOS))
+    unknown = [s for s in scenarios if s not in campaigns.UNCERTAINTY]
+    if unknown:
+        parser.error(f"--campaign: no campaign of {unknown[0]}; scenarios: "
+                     f"{', '.join(campaigns.UNCERTAINTY)}")
+    if "lq" not in laws:
+        parser.error("--campaign: the comparison is paired against lq: give it in --laws")
+    if args.flights < 1 or args.processes < 1:
+        parser.error("--flights and --processes must be >= 1")
+    try:
+        record = campaigns.fly_campaigns(args.campaign_dir, laws, scenarios, args.flights,
+                                         processes=args.processes)
+        if record:
+            print(f"flown: {record.get('wall_s', 0):.0f} s of wall time in all "
+                  f"({record.get('runs', 1)} run(s), {record.get('processes')} processes)")
+        blocks_ = campaigns.comparison_blocks(args.campaign_dir, laws, scenarios)
+    except (SwqaError, FileNotFoundError) as exc:
+        print(f"swqa-compare: {exc}", file=sys.stderr)
+        return 2
+    print_blocks(blocks_)
+    if args.update_doc:
+        update_blocks(args.update_doc, blocks_)
+    return 0
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="swqa-compare", description=__doc__.split("\n\n")[0])
     parser.add_argument("--laws", nargs="+", default=list(LAWS))
@@ -70,7 +110,18 @@ def main(argv=None):
     parser.add_argument("--out", default="bags/compare", help="output directory")
     parser.add_argument("--update-doc", help="rewrite the generated blocks of this file")
     parser.add_argument("--figures", help="write the figures here (default: --out)")
+    parser.add_argument("--campaign", action="store_true",
+                        help="fly campaigns of paired flights per law and scenario")
+    parser.add_argument("--flights", type=int, default=campaigns.FLIGHTS,
+                        help=f"flights per campaign (default {campaigns.FLIGHTS})")
+    parser.add_argument("--processes", type=int, default=2,
+                        help="campaigns flown at once (default 2)")
+    parser.add_argument("--campaign-dir", default="docs/baselines/campaigns",
+                        help="the campaigns' result directories (default "
+                             "docs/baselines/campaigns)")
     args = parser.parse_args(argv)
+    if args.campaign:
+        return _campaigns(args, parser)
     try:
         results = compare(args.laws, args.scenarios)
     except (SwqaError, FileNotFoundError) as exc:
