@@ -7,7 +7,7 @@ STAMP := $(VENV)/.requirements.stamp
 ENV := source scripts/env.sh &&
 PYTEST_ARGS ?=
 
-.PHONY: setup build demo test reproduce docs figures golden bench clean
+.PHONY: setup build demo test reproduce docs figures golden bench clean baselines-campaigns
 
 setup: $(STAMP) build
 
@@ -46,6 +46,14 @@ docs: reproduce
 	    --out bags/compare > /dev/null
 	@$(ENV) swqa-latency --update-doc docs/latency.md --figures docs/figures > /dev/null
 	@$(ENV) python -m swqa_core.reports.outcomes --update-doc docs/outcomes.md > /dev/null
+
+# The controllers over campaigns (docs/baselines.md, "Over campaigns"): each law x
+# scenario as a campaign of 200 paired flights into docs/baselines/campaigns (a campaign
+# on disk is not flown again: remove its directory to fly it anew), then the generated
+# blocks from the stored tables. Not part of `make docs`: it flies 4000 flights.
+baselines-campaigns: setup
+	@$(ENV) nice -n 10 swqa-compare --campaign --processes 2 \
+	    --campaign-dir docs/baselines/campaigns --update-doc docs/baselines.md > /dev/null
 
 # docs/figures: S1, S2, S3 flown through the graph, then the paper's Fig. 2 and Fig. 3.
 figures: setup

@@ -76,3 +76,126 @@ def test_graph_flies_the_offline_numbers(tmp_path):
 def test_baselines_doc_is_current():
     stale = stale_blocks(ROOT / "docs" / "baselines.md", blocks(compare(), sensitivity()))
     assert not stale, f"docs/baselines.md blocks {stale} are stale: run make docs"
+
+
+# -- over campaigns: docs/baselines/campaigns, flown by swqa-compare --campaign ----------
+CAMPAIGNS = ROOT / "docs" / "baselines" / "campaigns"
+
+
+def test_campaign_blocks_are_the_stored_tables():
+    from swqa_core.analysis.campaign_comparison import comparison_blocks
+    stale = stale_blocks(ROOT / "docs" / "baselines.md", comparison_blocks(CAMPAIGNS))
+    assert not stale, (f"docs/baselines.md blocks {stale} are not what the tables of "
+                       f"{CAMPAIGNS} give: run make baselines-campaigns")
+
+
+def _stored_rows(scenario, law):
+    from swqa_core.analysis.campaign_comparison import campaign_directory
+    from swqa_core.campaign.results import CampaignDirectory
+    directory = campaign_directory(CAMPAIGNS, scenario, law)
+    return directory, CampaignDirectory(directory).table().to_pylist()
+
+
+def _sample(rows, first):
+    """Flight 0 (when ``first``) and the first flight that did not succeed (if any)."""
+    failed = [r for r in rows if r["outcome"] != "success"][:1]
+    return ([rows[0]] if first else []) + [r for r in failed if r["flight"] != 0 or not first]
+
+
+def test_stored_campaign_flights_are_their_offline_runs():
+    """A sample of the stored flights flown again alone, offline: on S2_real the first
+    flight and the first failed one of every law, on the other scenarios the first
+    failed one; each metric to 1e-9 (relative to max(1, |value|)), the outcome and the
+    criteria exactly."""
+    import math
+    from swqa_core.analysis.campaign_comparison import LAWS, SCENARIOS
+    from swqa_core.analysis.metrics import scenario_metrics
+    from swqa_core.campaign.engine import METRICS
+    from swqa_core.campaign.results import campaign_flight_scenario
+    designs, checked = {}, []
+    for scenario in SCENARIOS:
+        for law in LAWS:
+            directory, rows = _stored_rows(scenario, law)
+            for row in _sample(rows, first=scenario == "S2_real"):
+                k = row["flight"]
+                sc = campaign_flight_scenario(directory, k)
+                assert row["seed"] == sc.simulation.seed
+                key = (sc.design, sc.path, sc.filter, sc.controller.law)
+                if key not in designs:
+                    path = sc.reference_path()
+                    designs[key] = (path, sc.controller_design(path)
+                                    if sc.controller.law == "lq" else None)
+                path, design = designs[key]
+                metrics = scenario_metrics(simulate(sc, path=path, design=design).record, sc)
+                for name in METRICS:
+                    value = metrics.get(name, math.nan)
+                    if isinstance(value, float) and math.isnan(value):
+                        assert row[name] is None or math.isnan(row[name]), (k, name)
+                    elif name == "tracking_ok":
+                        assert row[name] == value, (scenario, law, k)
+                    else:
+                        error = abs(row[name] - value) / max(1.0, abs(value))
+                        assert error <= 1e-9, (scenario, law, k, name, row[name], value)
+                assert row["outcome"] == metrics["outcome"], (scenario, law, k)
+                assert row["criteria"] == ",".join(metrics["criteria"]), (scenario, law, k)
+                checked.append((scenario, law, k, row["outcome"]))
+    assert sum(s == "S2_real" for s, *_ in checked) >= 2 * len(LAWS) - 1   # flight 0, a failure
+    print(f"{len(checked)} stored flights flown again: {checked}")
+
+
+def test_every_law_flies_the_same_flights():
+    """The campaigns of one scenario differ only by the law's overrides: the same vary,
+    seed and flights, so the same draws and flight seeds (the stored tables are checked
+    pairwise by load_results)."""
+    from swqa_core.analysis.campaign_comparison import (LAWS, SCENARIOS, campaign_spec,
+                                                        load_results)
+    from swqa_core.campaign.sampling import plan_flights
+    from swqa_core.control.factory import variant_values
+    for scenario in SCENARIOS:
+        specs = {law: campaign_spec(scenario, law) for law in LAWS}
+        base = specs["lq"].base_scenario().flat()
+        reference = plan_flights(specs["lq"], base)
+        for law, spec in specs.items():
+            assert spec.vary == specs["lq"].vary and spec.seed == specs["lq"].seed
+            assert spec.overrides == {"simulation.duration": JUDGING_HORIZON,
+                                      **variant_values(law)}
+            plan = plan_flights(spec, spec.base_scenario().flat())
+            assert plan.values(range(20)).keys() == reference.values(range(20)).keys()
+            for key, values in plan.values(range(20)).items():
+                assert list(values) == list(reference.values(range(20))[key]), (law, key)
+    results = load_results(CAMPAIGNS)
+    assert {len(r["flight"]) for r in results.values()} == {200}
+
+
+def test_mcnemar_exact_and_the_paired_counts():
+    import numpy as np
+    from swqa_core.analysis.campaign_comparison import mcnemar, paired
+    assert mcnemar(0, 0) == 1.0
+    assert abs(mcnemar(0, 5) - 2 / 32) < 1e-15            # 2 P(X = 0), X ~ B(5, 1/2)
+    assert abs(mcnemar(9, 1) - 2 * 11 / 1024) < 1e-15      # 2 P(X <= 1), X ~ B(10, 1/2)
+    lq = {"outcome": np.array(["success", "success", "fell", "incomplete", "refused"],
+                              dtype=object)}
+    other = {"outcome": np.array(["success", "fell", "success", "incomplete", "success"],
+                                 dtype=object)}
+    d = paired(lq, other)
+    assert (d["n"], d["reference"], d["other"], d["saved"], d["lost"]) == (4, 2, 2, 1, 1)
+    assert d["difference"] == 0.0 and d["p"] == 1.0
+
+
+def test_compare_campaign_command_flies_paired_campaigns(tmp_path):
+    """swqa-compare --campaign on two flights: the result directories (campaign.yaml and
+    the chunk table only), the blocks printed, flown again: nothing to fly."""
+    proc = _compare(tmp_path, "--campaign", "--laws", "lq", "px4", "--scenarios",
+                    "S2_real", "--flights", "2", "--processes", "1", "--campaign-dir",
+                    str(tmp_path / "c"))
+    assert proc.returncode == 0, proc.stderr
+    for law in ("lq", "px4"):
+        files = sorted(p.relative_to(tmp_path / "c" / "S2_real" / law).as_posix()
+                       for p in (tmp_path / "c" / "S2_real" / law).rglob("*") if p.is_file())
+        assert files == ["campaign.yaml", "chunks/0000000000-0000000002.parquet"]
+    assert "## campaign_paired" in proc.stdout and "| S2_real  | px4 " in proc.stdout
+    assert json.loads((tmp_path / "c" / "flying.json").read_text())["flights"] == 2
+    again = _compare(tmp_path, "--campaign", "--laws", "lq", "px4", "--scenarios",
+                     "S2_real", "--flights", "2", "--processes", "1", "--campaign-dir",
+                     str(tmp_path / "c"))
+    assert again.returncode == 0 and "on disk" in again.stdout

@@ -49,7 +49,9 @@ from .docblocks import markdown_table
 from .outcome import JUDGING_HORIZON, OUTCOMES, REFUSED
 
 __all__ = ["LAWS", "SCENARIOS", "FLIGHTS", "SEED", "UNCERTAINTY", "campaign_spec",
-           "campaign_directory", "fly_campaigns", "prune", "FLYING_RECORD"]
+           "campaign_directory", "fly_campaigns", "prune", "load_results", "paired",
+           "mcnemar", "outcome_table", "paired_table", "metrics_table", "flying_table",
+           "comparison_blocks", "FLYING_RECORD"]
 
 LAWS = ("lq", "px4", "px4:path", "ardupilot", "ardupilot:path")
 SCENARIOS = ("S2", "S2_gust", "S2_stall", "S2_real")
@@ -178,3 +180,201 @@ def fly_campaigns(root, laws=LAWS, scenarios=SCENARIOS, flights=FLIGHTS, seed=SE
               "campaigns_s": {**old.get("campaigns_s", {}), **flown}}
     file.write_text(json.dumps(record, indent=2) + "\n")
     return record
+
+
+# -- the report: from the stored tables alone ------------------------------------------
+_PAIRED_COLUMNS = ("flight", "seed")
+
+
+def load_results(root, laws=LAWS, scenarios=SCENARIOS):
+    """{(scenario, law): {column: array}} of the stored tables, each checked to be the
+    same flights (flight, seed and every varied value) as lq's on its scenario;
+    FileNotFoundError for a campaign not on disk, ValueError for flights that differ."""
+    out = {}
+    for scenario in scenarios:
+        for law in laws:
+            directory = campaign_directory(root, scenario, law)
+            table = CampaignDirectory(directory).table()
+            if table is None:
+                raise FileNotFoundError(f"{directory}: no flights on disk: swqa-compare "
+                                        f"--campaign flies it")
+            spec, base, _ = CampaignDirectory(directory).open()
+            data = {k: np.array(v, dtype=object if k in ("outcome", "criteria", "reasons",
+                                                         "tracking_ok") else None)
+                    for k, v in table.to_pydict().items()}
+            data["_varied"] = tuple(c for d in spec.vary for c in d.columns(base.flat()))
+            out[(scenario, law)] = data
+        reference = out[(scenario, laws[0])]
+        for law in laws[1:]:
+            data = out[(scenario, law)]
+            same = data["_varied"] == reference["_varied"] and all(
+                np.array_equal(data[c], reference[c])
+                for c in _PAIRED_COLUMNS + reference["_varied"])
+            if not same:
+                raise ValueError(f"{scenario}: the flights of {law} are not those of "
+                                 f"{laws[0]} (flight, seed or varied values differ)")
+    return out
+
+
+def mcnemar(saved, lost):
+    """McNemar's exact test: the two-sided p of the binomial test of ``saved`` of
+    ``saved + lost`` discordant pairs at 1/2 (1 without a discordant pair)."""
+    from scipy.stats import binomtest
+    n = saved + lost
+    return 1.0 if n == 0 else float(binomtest(saved, n, 0.5).pvalue)
+
+
+def paired(reference, other):
+    """The paired comparison of the success of ``other`` against ``reference`` (two
+    tables of the same flights; refused flights of either left out): {n, reference,
+    other (success counts), saved (reference failed, other succeeded), lost (reference
+    succeeded, other failed), difference (of the success rates), p (McNemar, exact)}."""
+    flew = (reference["outcome"] != REFUSED) & (other["outcome"] != REFUSED)
+    a = reference["outcome"][flew] == "success"
+    b = other["outcome"][flew] == "success"
+    saved, lost = int((~a & b).sum()), int((a & ~b).sum())
+    n = int(flew.sum())
+    return {"n": n, "reference": int(a.sum()), "other": int(b.sum()), "saved": saved,
+            "lost": lost, "difference": (saved - lost) / n if n else math.nan,
+            "p": mcnemar(saved, lost)}
+
+
+def _rates(data):
+    outcome = data["outcome"]
+    flown = int((outcome != REFUSED).sum())
+    return flown, {c: _rate(int((outcome == c).sum()), flown) for c in OUTCOMES}
+
+
+def outcome_table(results, laws=LAWS, scenarios=SCENARIOS):
+    """One row per scenario x law: the flown flights and each class's rate with its
+    Wilson 95 % interval (the one-sided bound at 0 events)."""
+    rows = []
+    for scenario in scenarios:
+        for law in laws:
+            flown, rates = _rates(results[(scenario, law)])
+            rows.append([scenario, law, flown, *(_rate_cell(rates[c]) for c in OUTCOMES)])
+    return markdown_table(["scenario", "law", "flown", *OUTCOMES], rows)
+
+
+def _rate_cell(r):
+    """'k = p% [lo, hi]', or '0 (< u%)' (the n is the row's)."""
+    if not r["n"]:
+        return "-"
+    if r["count"] == 0:
+        return f"0 (< {r['upper']:.1%})"
+    lo, hi = r["interval"]
+    return f"{r['count']} = {r['rate']:.1%} [{lo:.1%}, {hi:.1%}]"
+
+
+def _p_text(p):
+    return "1" if p >= 0.9995 else f"{p:.3f}" if p >= 0.001 else f"{p:.1e}"
+
+
+def paired_table(results, laws=LAWS, scenarios=SCENARIOS):
+    """One row per scenario x baseline: the success of lq and of the baseline on the same
+    flights, the baseline's saved and lost flights, the difference of the success rates
+    and McNemar's exact p."""
+    rows = []
+    for scenario in scenarios:
+        reference = results[(scenario, laws[0])]
+        for law in laws[1:]:
+            d = paired(reference, results[(scenario, law)])
+            rows.append([scenario, law, d["n"], d["reference"], d["other"], d["saved"],
+                         d["lost"], f"{100 * d['difference']:+.1f}", _p_text(d["p"])])
+    return markdown_table(["scenario", f"baseline (vs {laws[0]})", "pairs",
+                           f"{laws[0]} success", "baseline success",
+                           "saved", "lost", "difference [points]", "McNemar p"], rows)
+
+
+# (column, header, worst: 'max' | 'abs' (largest |x|) | 'far' (farthest from V_N), format)
+_METRICS = (("altitude_lost", "alt. lost [m]", "max", "{:.2f}"),
+            ("time_to_level", "t to level [s]", "max", "{:.2f}"),
+            ("alpha_abs_max_deg", "peak abs alpha [deg]", "max", "{:.1f}"),
+            ("alpha_abs_max_after_0_5s_deg", "after 0.5 s [deg]", "max", "{:.1f}"),
+            ("stall_time", "t above alpha0 [s]", "max", "{:.2f}"),
+            ("max_thrust_over_weight", "max F/W", "max", "{:.2f}"),
+            ("final_speed", "final V [m/s]", "far", "{:.2f}"),
+            ("final_gamma_deg", "final Gamma [deg]", "abs", "{:.2f}"))
+
+
+def _median_worst(values, worst, fmt, target):
+    """'median / worst' of a metric over the flown flights; time_to_level's NaN (never
+    level) counts as never (infinite)."""
+    values = np.asarray(values, dtype=float)
+    if not values.size:
+        return "-"
+    median = float(np.median(values))
+    if worst == "max":
+        w = float(np.max(values))
+    elif worst == "abs":
+        w = float(values[np.argmax(np.abs(values))])
+    else:
+        w = float(values[np.argmax(np.abs(values - target))])
+
+    def text(v):
+        return "never" if math.isinf(v) else "nan" if math.isnan(v) else fmt.format(v)
+    return f"{text(median)} / {text(w)}"
+
+
+def _column(data, column):
+    """A metric's (F,) floats; ``alpha_abs_max_after_0_5s_deg``: the largest |alpha| from
+    0.5 s on (the first half second starts from hover, near zero airspeed, where
+    turbulence turns the airflow's direction all round)."""
+    if column == "alpha_abs_max_after_0_5s_deg":
+        return np.maximum(np.abs(data["alpha_min_after_0_5s_deg"].astype(float)),
+                          np.abs(data["alpha_max_after_0_5s_deg"].astype(float)))
+    return data[column].astype(float)
+
+
+def metrics_table(results, laws=LAWS, scenarios=SCENARIOS, target=15.0):
+    """One row per scenario x law: each controller-neutral metric's median / worst over
+    the flown flights (worst: the largest; final V: the farthest from ``target``, the
+    path's V_N; final Gamma: the largest |Gamma|). A flight that never reached level flight
+    has the time to level 'never'."""
+    rows = []
+    for scenario in scenarios:
+        for law in laws:
+            data = results[(scenario, law)]
+            flew = data["outcome"] != REFUSED
+            cells = []
+            for column, _, worst, fmt in _METRICS:
+                values = _column(data, column)[flew]
+                if column == "time_to_level":
+                    values = np.where(np.isnan(values), math.inf, values)
+                else:
+                    values = values[np.isfinite(values)]
+                cells.append(_median_worst(values, worst, fmt, target))
+            rows.append([scenario, law, *cells])
+    return markdown_table(["scenario", "law", *(h for _, h, _, _ in _METRICS)], rows)
+
+
+def flying_table(root, laws=LAWS, scenarios=SCENARIOS):
+    """What was flown (per scenario: flights per law, seed, the varied keys) and the
+    wall time of root/flying.json."""
+    rows = []
+    for scenario in scenarios:
+        spec, _, _ = CampaignDirectory(campaign_directory(root, scenario, laws[0])).open()
+        vary = ", ".join(f"`{d.key}` {100 * d.params[0]:+g}..{100 * d.params[1]:+g} %"
+                         for d in spec.vary)
+        rows.append([scenario, spec.total, spec.seed,
+                     f"{spec.overrides['simulation.duration']:g}", vary])
+    lines = markdown_table(["scenario", "flights per law", "campaign seed", "duration [s]",
+                            "varied (uniform, relative to the scenario's value)"], rows)
+    file = Path(root) / FLYING_RECORD
+    if file.is_file():
+        record = json.loads(file.read_text())
+        total = len(laws) * sum(r[1] for r in rows)
+        lines += ["", f"{total} flights in {record['wall_s']:.0f} s of wall time "
+                      f"({record['wall_s'] / 60:.1f} min; {record['runs']} run(s)), "
+                      f"{record['processes']} campaigns at a time on a {record['cpu']}-core "
+                      f"machine, nice 10, shared with other work."]
+    return lines
+
+
+def comparison_blocks(root, laws=LAWS, scenarios=SCENARIOS):
+    """The generated blocks of docs/baselines.md, from the stored tables of ``root``."""
+    results = load_results(root, laws, scenarios)
+    return {"campaign_flying": flying_table(root, laws, scenarios),
+            "campaign_outcomes": outcome_table(results, laws, scenarios),
+            "campaign_paired": paired_table(results, laws, scenarios),
+            "campaign_metrics": metrics_table(results, laws, scenarios)}
