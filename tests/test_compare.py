@@ -96,17 +96,18 @@ def _stored_rows(scenario, law):
     return directory, CampaignDirectory(directory).table().to_pylist()
 
 
-def _sample(rows, first):
-    """Flight 0 (when ``first``) and the first flight that did not succeed (if any)."""
-    failed = [r for r in rows if r["outcome"] != "success"][:1]
-    return ([rows[0]] if first else []) + [r for r in failed if r["flight"] != 0 or not first]
+def _sample(rows):
+    """Flight 0 and the first flight of the other kind (the first that did not succeed
+    after a successful flight 0, the first success after a failed one), if any."""
+    other = [r for r in rows if (r["outcome"] == "success") != (rows[0]["outcome"] == "success")]
+    return [rows[0]] + other[:1]
 
 
 def test_stored_campaign_flights_are_their_offline_runs():
-    """A sample of the stored flights flown again alone, offline: on S2_real the first
-    flight and the first failed one of every law, on the other scenarios the first
-    failed one; each metric to 1e-9 (relative to max(1, |value|)), the outcome and the
-    criteria exactly."""
+    """A sample of the stored flights flown again alone, offline: of every law on every
+    scenario the first flight and the first one of the other kind (failed or not; on
+    S2_real each law has both), each metric to 1e-9 (relative to max(1, |value|)), the
+    outcome and the criteria exactly."""
     import math
     from swqa_core.analysis.campaign_comparison import LAWS, SCENARIOS
     from swqa_core.analysis.metrics import scenario_metrics
@@ -116,7 +117,7 @@ def test_stored_campaign_flights_are_their_offline_runs():
     for scenario in SCENARIOS:
         for law in LAWS:
             directory, rows = _stored_rows(scenario, law)
-            for row in _sample(rows, first=scenario == "S2_real"):
+            for row in _sample(rows):
                 k = row["flight"]
                 sc = campaign_flight_scenario(directory, k)
                 assert row["seed"] == sc.simulation.seed
@@ -139,7 +140,7 @@ def test_stored_campaign_flights_are_their_offline_runs():
                 assert row["outcome"] == metrics["outcome"], (scenario, law, k)
                 assert row["criteria"] == ",".join(metrics["criteria"]), (scenario, law, k)
                 checked.append((scenario, law, k, row["outcome"]))
-    assert sum(s == "S2_real" for s, *_ in checked) >= 2 * len(LAWS) - 1   # flight 0, a failure
+    assert sum(s == "S2_real" for s, *_ in checked) == 2 * len(LAWS)   # a failure of each
     print(f"{len(checked)} stored flights flown again: {checked}")
 
 

@@ -14,7 +14,8 @@ difference between the graph's metrics and the offline ones. ``--update-doc`` re
 the generated blocks of docs/baselines.md (the table, and each departure of a
 baseline's path preset back to its autopilot's default).
 
-    swqa-compare --campaign [--laws ...] [--scenarios S2 S2_gust S2_stall S2_real]
+    swqa-compare --campaign [--laws ...]
+                 [--scenarios S2 S2_gust S2_stall S2_real S2_real_15s]
                  [--flights 200] [--processes 2] [--campaign-dir DIR]
                  [--update-doc docs/baselines.md]
 
@@ -78,10 +79,10 @@ def _campaigns(args, parser):
     laws = args.laws if args.laws != list(LAWS) else list(campaigns.LAWS)
     scenarios = (args.scenarios if args.scenarios != list(SCENARIOS)
                  else list(campaigns.SCENARIOS))
-    unknown = [s for s in scenarios if s not in campaigns.UNCERTAINTY]
+    unknown = [s for s in scenarios if s not in campaigns.CAMPAIGNS]
     if unknown:
         parser.error(f"--campaign: no campaign of {unknown[0]}; scenarios: "
-                     f"{', '.join(campaigns.UNCERTAINTY)}")
+                     f"{', '.join(campaigns.CAMPAIGNS)}")
     if "lq" not in laws:
         parser.error("--campaign: the comparison is paired against lq: give it in --laws")
     if args.flights < 1 or args.processes < 1:

@@ -14,7 +14,9 @@ stays the paper's aircraft's); on S2_real also the turbulence intensities sigma_
 sigma_w and the six sensor noise levels within +-50 %, and each flight its own
 turbulence and noise realisation (config/campaigns/S2_real_turbulence_noise.yaml). S2,
 S2_gust and S2_stall have no turbulence or noise to vary: their flights differ by the
-plant only.
+plant only. Each flies for the outcome's JUDGING_HORIZON (10 s); ``S2_real_15s`` is the
+campaign of S2_real (the same flights) flown for 15 s, which tells a flight that is
+slower to reach level flight from one that never does (CAMPAIGNS).
 
 ``fly_campaigns(root)`` flies every law x scenario into ``root/<scenario>/<law>/`` (a
 campaign result directory, campaign.results; ``px4:path`` as ``px4_path``), on up to
@@ -45,16 +47,22 @@ from ..campaign.report import _rate, rate_text
 from ..campaign.results import CampaignDirectory
 from ..campaign.spec import campaign_from_mapping
 from ..control.factory import variant_values
+from ..errors import ParameterError
 from .docblocks import markdown_table
 from .outcome import JUDGING_HORIZON, OUTCOMES, REFUSED
 
-__all__ = ["LAWS", "SCENARIOS", "FLIGHTS", "SEED", "UNCERTAINTY", "campaign_spec",
+__all__ = ["LAWS", "CAMPAIGNS", "SCENARIOS", "FLIGHTS", "SEED", "UNCERTAINTY", "campaign_spec",
            "campaign_directory", "fly_campaigns", "prune", "load_results", "paired",
            "mcnemar", "outcome_table", "paired_table", "metrics_table", "flying_table",
            "comparison_blocks", "FLYING_RECORD"]
 
 LAWS = ("lq", "px4", "px4:path", "ardupilot", "ardupilot:path")
-SCENARIOS = ("S2", "S2_gust", "S2_stall", "S2_real")
+# {campaign name: (scenario, duration [s])}: each scenario over the outcome's horizon, and
+# S2_real over 15 s too (what the 10 s judge as incomplete, whether it is merely slower).
+CAMPAIGNS = {"S2": ("S2", JUDGING_HORIZON), "S2_gust": ("S2_gust", JUDGING_HORIZON),
+             "S2_stall": ("S2_stall", JUDGING_HORIZON), "S2_real": ("S2_real", JUDGING_HORIZON),
+             "S2_real_15s": ("S2_real", 15.0)}
+SCENARIOS = tuple(CAMPAIGNS)
 FLIGHTS = 200
 SEED = 1
 FLYING_RECORD = "flying.json"       # root/flying.json: how the campaigns were flown
@@ -79,24 +87,26 @@ def _folder(law):
 
 
 def campaign_directory(root, scenario, law):
-    """root/<scenario>/<law> (``px4:path`` as ``px4_path``)."""
+    """root/<scenario>/<law> (``scenario``: a name of CAMPAIGNS; ``px4:path`` as
+    ``px4_path``)."""
     return Path(root) / scenario / _folder(law)
 
 
 def campaign_spec(scenario, law, flights=FLIGHTS, seed=SEED):
-    """The CampaignSpec of ``law`` on ``scenario`` (module docstring): one chunk of all
-    its flights."""
-    vary = UNCERTAINTY[scenario]
+    """The CampaignSpec of ``law`` on ``scenario``, a name of CAMPAIGNS (module
+    docstring): one chunk of all its flights."""
+    base, duration = CAMPAIGNS[scenario]
+    vary = UNCERTAINTY[base]
     what = "mass, I_y and C_L1 within +-10 %"
     if "sensors.noise" in vary:
         what += ", sigma_u, sigma_w and the sensor noise within +-50 %, a new turbulence " \
                 "and noise realisation per flight"
     return campaign_from_mapping({
         "name": f"compare_{scenario}_{_folder(law)}",
-        "description": f"{scenario} flown by {law} for {JUDGING_HORIZON:g} s: {what} "
+        "description": f"{base} flown by {law} for {duration:g} s: {what} "
                        f"(the same flights for every law)",
-        "base": scenario,
-        "overrides": {"simulation.duration": JUDGING_HORIZON, **variant_values(law)},
+        "base": base,
+        "overrides": {"simulation.duration": duration, **variant_values(law)},
         "flights": flights, "seed": seed, "chunk": flights,
         "vary": {k: dict(v) for k, v in vary.items()}})
 
@@ -110,11 +120,17 @@ def prune(directory):
         npz.unlink()
 
 
-def _complete(directory, total):
+def _complete(directory, spec):
+    """True when every flight of ``spec`` is on disk; ParameterError when the directory
+    holds another campaign (the stored one is not to be taken for this one)."""
     out = CampaignDirectory(directory)
     if not (out.path / "campaign.yaml").is_file():
         return False
-    return sum(b - a for a, b in out.done()) == total
+    stored, _, _ = out.open()
+    if stored.to_mapping() != spec.to_mapping():
+        raise ParameterError(f"{directory} holds another campaign than {spec.name}'s "
+                             f"(campaign.yaml differs): remove it to fly this one")
+    return sum(b - a for a, b in out.done()) == spec.total
 
 
 def _fly_one_campaign(job):
@@ -123,7 +139,7 @@ def _fly_one_campaign(job):
     from ..campaign.parallel import run_campaign
     spec = campaign_spec(scenario, law, flights, seed)
     directory = campaign_directory(root, scenario, law)
-    if _complete(directory, spec.total):
+    if _complete(directory, spec):
         return scenario, law, None
     if directory.exists():
         shutil.rmtree(directory)     # a partial run: fly it whole again (one chunk)
@@ -351,23 +367,28 @@ def metrics_table(results, laws=LAWS, scenarios=SCENARIOS, target=15.0):
 def flying_table(root, laws=LAWS, scenarios=SCENARIOS):
     """What was flown (per scenario: flights per law, seed, the varied keys) and the
     wall time of root/flying.json."""
+    file = Path(root) / FLYING_RECORD
+    record = json.loads(file.read_text()) if file.is_file() else {}
+    times = record.get("campaigns_s", {})
     rows = []
     for scenario in scenarios:
         spec, _, _ = CampaignDirectory(campaign_directory(root, scenario, laws[0])).open()
         vary = ", ".join(f"`{d.key}` {100 * d.params[0]:+g}..{100 * d.params[1]:+g} %"
                          for d in spec.vary)
-        rows.append([scenario, spec.total, spec.seed,
-                     f"{spec.overrides['simulation.duration']:g}", vary])
-    lines = markdown_table(["scenario", "flights per law", "campaign seed", "duration [s]",
+        flown = [times.get(f"{scenario}/{law}") for law in laws]
+        rows.append([scenario, spec.base, spec.total, spec.seed,
+                     f"{spec.overrides['simulation.duration']:g}",
+                     "-" if None in flown else f"{sum(flown):.0f}", vary])
+    lines = markdown_table(["campaign", "scenario", "flights per law", "campaign seed",
+                            "duration [s]", "flying [s]",
                             "varied (uniform, relative to the scenario's value)"], rows)
-    file = Path(root) / FLYING_RECORD
-    if file.is_file():
-        record = json.loads(file.read_text())
-        total = len(laws) * sum(r[1] for r in rows)
+    if record:
+        total = len(laws) * sum(r[2] for r in rows)
         lines += ["", f"{total} flights in {record['wall_s']:.0f} s of wall time "
                       f"({record['wall_s'] / 60:.1f} min; {record['runs']} run(s)), "
                       f"{record['processes']} campaigns at a time on a {record['cpu']}-core "
-                      f"machine, nice 10, shared with other work."]
+                      f"machine, nice 10, shared with other work; flying: the wall times "
+                      f"of the campaign's {len(laws)} laws added (each on one process)."]
     return lines
 
 
