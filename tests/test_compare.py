@@ -148,24 +148,32 @@ def test_every_law_flies_the_same_flights():
     """The campaigns of one scenario differ only by the law's overrides: the same vary,
     seed and flights, so the same draws and flight seeds (the stored tables are checked
     pairwise by load_results)."""
-    from swqa_core.analysis.campaign_comparison import (LAWS, SCENARIOS, campaign_spec,
-                                                        load_results)
+    from swqa_core.analysis.campaign_comparison import (CAMPAIGNS as CASES, LAWS,
+                                                        SCENARIOS, campaign_directory,
+                                                        campaign_spec, load_results)
+    from swqa_core.campaign.results import CampaignDirectory
     from swqa_core.campaign.sampling import plan_flights
     from swqa_core.control.factory import variant_values
+    values = {}
     for scenario in SCENARIOS:
         specs = {law: campaign_spec(scenario, law) for law in LAWS}
-        base = specs["lq"].base_scenario().flat()
-        reference = plan_flights(specs["lq"], base)
         for law, spec in specs.items():
             assert spec.vary == specs["lq"].vary and spec.seed == specs["lq"].seed
-            assert spec.overrides == {"simulation.duration": JUDGING_HORIZON,
+            assert spec.overrides == {"simulation.duration": CASES[scenario][1],
                                       **variant_values(law)}
+            stored, _, _ = CampaignDirectory(campaign_directory(CAMPAIGNS, scenario,
+                                                                law)).open()
+            assert stored.to_mapping() == spec.to_mapping(), (scenario, law)
             plan = plan_flights(spec, spec.base_scenario().flat())
-            assert plan.values(range(20)).keys() == reference.values(range(20)).keys()
-            for key, values in plan.values(range(20)).items():
-                assert list(values) == list(reference.values(range(20))[key]), (law, key)
+            drawn = {k: list(v) for k, v in plan.values(range(20)).items()}
+            values.setdefault(CASES[scenario][0], drawn)
+            assert drawn == values[CASES[scenario][0]], (scenario, law)
+    assert CASES["S2_real_15s"] == ("S2_real", 15.0) and CASES["S2_real"][1] == JUDGING_HORIZON
     results = load_results(CAMPAIGNS)
     assert {len(r["flight"]) for r in results.values()} == {200}
+    import numpy as np
+    assert np.array_equal(results[("S2_real", "px4")]["seed"],
+                          results[("S2_real_15s", "px4")]["seed"])
 
 
 def test_mcnemar_exact_and_the_paired_counts():
