@@ -2,9 +2,9 @@
 scenario, paired flight by flight (docs/baselines.md, "Over campaigns").
 
 ``campaign_spec(scenario, law)`` is the campaign of one law on one scenario: the
-scenario for JUDGING_HORIZON with the law's values (control.factory.variant_values) as
-overrides, and the same ``vary`` section, campaign seed and flight count for every law.
-The campaign engine draws each key by its name and gives flight k the simulation.seed
+scenario for its duration (CAMPAIGNS) with the law's values
+(control.factory.variant_values) as overrides, and the same ``vary`` section, campaign
+seed and flight count for every law. The campaign engine draws each key by its name and gives flight k the simulation.seed
 seed * 2^32 + k (campaign.sampling), so flight k of every law has the same plant, the
 same turbulence and the same sensor noise: the laws are compared on the same flights.
 
@@ -43,7 +43,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..campaign.report import _rate, rate_text
+from ..campaign.report import _rate
 from ..campaign.results import CampaignDirectory
 from ..campaign.spec import campaign_from_mapping
 from ..control.factory import variant_values
