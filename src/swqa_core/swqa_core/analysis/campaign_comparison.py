@@ -4,9 +4,10 @@ scenario, paired flight by flight (docs/baselines.md, "Over campaigns").
 ``campaign_spec(scenario, law)`` is the campaign of one law on one scenario: the
 scenario for its duration (CAMPAIGNS) with the law's values
 (control.factory.variant_values) as overrides, and the same ``vary`` section, campaign
-seed and flight count for every law. The campaign engine draws each key by its name and gives flight k the simulation.seed
-seed * 2^32 + k (campaign.sampling), so flight k of every law has the same plant, the
-same turbulence and the same sensor noise: the laws are compared on the same flights.
+seed and flight count for every law. The campaign engine draws each key by its name
+and gives flight k the simulation.seed seed * 2^32 + k (campaign.sampling), so flight k
+of every law has the same plant, the same turbulence and the same sensor noise: the
+laws are compared on the same flights.
 
 What varies (UNCERTAINTY): on every scenario the plant's mass, pitch inertia and lift
 slope uniformly within +-10 % (config/campaigns/S2_mass_inertia_lift.yaml; the design
