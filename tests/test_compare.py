@@ -83,14 +83,14 @@ CAMPAIGNS = ROOT / "docs" / "baselines" / "campaigns"
 
 
 def test_campaign_blocks_are_the_stored_tables():
-    from swqa_core.analysis.campaign_comparison import comparison_blocks
+    from swqa_core.reports.campaign_comparison import comparison_blocks
     stale = stale_blocks(ROOT / "docs" / "baselines.md", comparison_blocks(CAMPAIGNS))
     assert not stale, (f"docs/baselines.md blocks {stale} are not what the tables of "
                        f"{CAMPAIGNS} give: run make baselines-campaigns")
 
 
 def _stored_rows(scenario, law):
-    from swqa_core.analysis.campaign_comparison import campaign_directory
+    from swqa_core.reports.campaign_comparison import campaign_directory
     from swqa_core.campaign.results import CampaignDirectory
     directory = campaign_directory(CAMPAIGNS, scenario, law)
     return directory, CampaignDirectory(directory).table().to_pylist()
@@ -109,7 +109,7 @@ def test_stored_campaign_flights_are_their_offline_runs():
     S2_real each law has both), each metric to 1e-9 (relative to max(1, |value|)), the
     outcome and the criteria exactly."""
     import math
-    from swqa_core.analysis.campaign_comparison import LAWS, SCENARIOS
+    from swqa_core.reports.campaign_comparison import LAWS, SCENARIOS
     from swqa_core.analysis.metrics import scenario_metrics
     from swqa_core.campaign.engine import METRICS
     from swqa_core.campaign.results import campaign_flight_scenario
@@ -148,7 +148,7 @@ def test_every_law_flies_the_same_flights():
     """The campaigns of one scenario differ only by the law's overrides: the same vary,
     seed and flights, so the same draws and flight seeds (the stored tables are checked
     pairwise by load_results)."""
-    from swqa_core.analysis.campaign_comparison import (CAMPAIGNS as CASES, LAWS,
+    from swqa_core.reports.campaign_comparison import (CAMPAIGNS as CASES, LAWS,
                                                         SCENARIOS, campaign_directory,
                                                         campaign_spec, load_results)
     from swqa_core.campaign.results import CampaignDirectory
@@ -178,7 +178,7 @@ def test_every_law_flies_the_same_flights():
 
 def test_mcnemar_exact_and_the_paired_counts():
     import numpy as np
-    from swqa_core.analysis.campaign_comparison import mcnemar, paired
+    from swqa_core.reports.campaign_comparison import mcnemar, paired
     assert mcnemar(0, 0) == 1.0
     assert abs(mcnemar(0, 5) - 2 / 32) < 1e-15            # 2 P(X = 0), X ~ B(5, 1/2)
     assert abs(mcnemar(9, 1) - 2 * 11 / 1024) < 1e-15      # 2 P(X <= 1), X ~ B(10, 1/2)

@@ -20,7 +20,7 @@ baseline's path preset back to its autopilot's default).
                  [--update-doc docs/baselines.md]
 
 ``--campaign`` flies every law over every scenario as a campaign of ``--flights``
-flights, the same flights for every law (swqa_core.analysis.campaign_comparison), into
+flights, the same flights for every law (swqa_core.reports.campaign_comparison), into
 DIR/<scenario>/<law> (default docs/baselines/campaigns; a campaign already on disk is
 not flown again), prints the paired comparison and, with ``--update-doc``, rewrites its
 generated blocks of docs/baselines.md from the stored tables alone.
@@ -34,7 +34,7 @@ from pathlib import Path
 
 from swqa_core.analysis.comparison import (LAWS, SCENARIOS, blocks, compare, figures,
                                            sensitivity, table)
-from swqa_core.analysis import campaign_comparison as campaigns
+from swqa_core.reports import campaign_comparison as campaigns
 from swqa_core.analysis.docblocks import print_blocks, update_blocks
 from swqa_core.analysis.transition import transition_metrics
 from swqa_core.errors import SwqaError

@@ -42,7 +42,7 @@ from .results import CampaignDirectory
 
 __all__ = ["wilson_interval", "upper_bound_no_events", "rank_correlation", "summary",
            "summary_lines", "rates_table", "write_report", "figures", "REPORT_METRICS",
-           "Z95", "rate", "rate_text"]
+           "Z95", "rate", "rate_text", "mcnemar_exact"]
 
 Z95 = 1.959963984540054
 # The metrics of the distributions table, with units.
@@ -88,6 +88,17 @@ def rank_correlation(x, y):
     rho = float(np.corrcoef(_ranks(x), _ranks(y))[0, 1])
     z, half = math.atanh(max(min(rho, 1 - 1e-15), -1 + 1e-15)), Z95 * 1.06 / math.sqrt(len(x) - 3)
     return rho, math.tanh(z - half), math.tanh(z + half)
+
+
+def mcnemar_exact(b, c):
+    """Two-sided exact McNemar p-value of ``b`` and ``c`` discordant pairs (the flights
+    one of two designs saves and the other loses): twice the binomial(b + c, 1/2) tail
+    at min(b, c), at most 1; 1 without a discordant pair."""
+    n = b + c
+    if n == 0:
+        return 1.0
+    tail = sum(math.comb(n, i) for i in range(min(b, c) + 1)) / 2.0 ** n
+    return min(1.0, 2.0 * tail)
 
 
 def rate(k, n):

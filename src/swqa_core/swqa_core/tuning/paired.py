@@ -24,18 +24,9 @@ import math
 import numpy as np
 
 from ..analysis.outcome import OUTCOMES, REFUSED
-from ..campaign.report import Z95, rate, rate_text
+from ..campaign.report import Z95, mcnemar_exact, rate, rate_text
 
 __all__ = ["mcnemar_exact", "rate", "paired_outcomes", "paired_metric", "rate_text"]
-
-
-def mcnemar_exact(b, c):
-    """Two-sided exact McNemar p-value of b and c discordant pairs (module docstring)."""
-    n = b + c
-    if n == 0:
-        return 1.0
-    tail = sum(math.comb(n, i) for i in range(min(b, c) + 1)) / 2.0 ** n
-    return min(1.0, 2.0 * tail)
 
 
 def paired_outcomes(first, second):

@@ -44,13 +44,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ..campaign.report import _rate
+from ..campaign.report import mcnemar_exact as mcnemar, rate as _rate
 from ..campaign.results import CampaignDirectory
 from ..campaign.spec import campaign_from_mapping
 from ..control.factory import variant_values
 from ..errors import ParameterError
-from .docblocks import markdown_table
-from .outcome import JUDGING_HORIZON, OUTCOMES, REFUSED
+from ..analysis.docblocks import markdown_table
+from ..analysis.outcome import JUDGING_HORIZON, OUTCOMES, REFUSED
 
 __all__ = ["LAWS", "CAMPAIGNS", "SCENARIOS", "FLIGHTS", "SEED", "UNCERTAINTY", "campaign_spec",
            "campaign_directory", "fly_campaigns", "prune", "load_results", "paired",
@@ -231,14 +231,6 @@ def load_results(root, laws=LAWS, scenarios=SCENARIOS):
                 raise ValueError(f"{scenario}: the flights of {law} are not those of "
                                  f"{laws[0]} (flight, seed or varied values differ)")
     return out
-
-
-def mcnemar(saved, lost):
-    """McNemar's exact test: the two-sided p of the binomial test of ``saved`` of
-    ``saved + lost`` discordant pairs at 1/2 (1 without a discordant pair)."""
-    from scipy.stats import binomtest
-    n = saved + lost
-    return 1.0 if n == 0 else float(binomtest(saved, n, 0.5).pvalue)
 
 
 def paired(reference, other):
