@@ -36,6 +36,15 @@ class OutcomeConfig:
     level_window: float = param(0.5, "s", "level flight: trailing mean of V_a, Gamma and "
                                 "alpha over this time (0: instantaneous)", ge=0.0)
     level_dwell: float = param(0.25, "s", "level flight: held at least this long", ge=0.0)
+    hover_speed_band: float = param(1.0, "m/s", "hover (back-transition): |V - V_h| at "
+                                    "most, V over the ground", gt=0.0)
+    hover_pitch_band: float = param(15.0, "deg", "hover (back-transition): |Theta - 90 deg| "
+                                    "at most", gt=0.0)
+    hover_altitude_band: float = param(1.0, "m", "hover (back-transition): |h - h-bar| at "
+                                       "most, h-bar the path's altitude", gt=0.0)
+    hover_window: float = param(0.5, "s", "hover: trailing mean of V and Theta over this "
+                                "time (0: instantaneous)", ge=0.0)
+    hover_dwell: float = param(1.0, "s", "hover: held at least this long", ge=0.0)
 
     def __post_init__(self):
         if not self.pitch_min < self.pitch_max:

@@ -45,7 +45,7 @@ def _value(x):
 
 
 def flight_metrics(record, model, t_N, VN, tracking=TrackingCriterion(),
-                   outcome=OutcomeConfig()):
+                   outcome=OutcomeConfig(), hover_speed=None):
     """Metrics of one flight as a flat dict of floats (angles in degrees where named _deg);
     of F flights (a record with the flight first, a stacked model and configurations) a
     dict of (F,) arrays. ``outcome`` and ``criteria`` are the class and the broken
@@ -60,6 +60,8 @@ def flight_metrics(record, model, t_N, VN, tracking=TrackingCriterion(),
     ``wind_{x,z}_{min,max}`` [m/s] and ``final_airspeed``; with commanded and actual
     thrust series ``{commanded,actual}_thrust_{min,max}`` [N]. ``final_speed`` and
     ``final_gamma_deg`` are of the inertial velocity (the path's V and Gamma).
+    ``hover_speed`` (V_h [m/s]): the path is a back-transition, judged by ``hover``
+    against V_h and the reference's altitude instead of ``level`` (analysis.outcome).
     """
     t, st, r = record.t, record.state, record.ref
     if model.xp is not ARRAY:
@@ -84,7 +86,8 @@ def flight_metrics(record, model, t_N, VN, tracking=TrackingCriterion(),
     upward_ref = _per_flight(params.mass) * (_per_flight(params.gravity) - r["Z_ddot"])
     late = t >= 0.5
     above = np.abs(alpha[..., :-1]) > _per_flight(np.radians(model.aero.alpha0))
-    out = outcome_metrics(t, st, alpha, air.speed.T, model.aero.alpha0, VN, outcome)
+    hover = None if hover_speed is None else (hover_speed, h_ref)
+    out = outcome_metrics(t, st, alpha, air.speed.T, model.aero.alpha0, VN, outcome, hover)
     out.update(tracking_metrics(t, st, h_ref, tracking))
     out.update({
         "iae_y": _trapezoid(np.linalg.norm(y, axis=-1), t, t_N) / t_N,
@@ -132,7 +135,8 @@ def flight_metrics(record, model, t_N, VN, tracking=TrackingCriterion(),
 
 def scenario_metrics(record, scenario):
     """flight_metrics of a flight of ``scenario``: the plant's aircraft and aerodynamics
-    (weight, air data, stall angle), the path's t_N and V_N, and the scenario's
-    ``tracking`` and ``outcome`` sections."""
-    return flight_metrics(record, scenario.model(), scenario.path.t_N, scenario.path.VN,
-                          scenario.tracking, scenario.outcome)
+    (weight, air data, stall angle), the path's t_N and V_N (and V_h of a
+    back-transition), and the scenario's ``tracking`` and ``outcome`` sections."""
+    path = scenario.path
+    return flight_metrics(record, scenario.model(), path.t_N, path.VN, scenario.tracking,
+                          scenario.outcome, path.V_h if path.back else None)

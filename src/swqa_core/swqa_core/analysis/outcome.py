@@ -9,7 +9,8 @@ Classes, from worst to best (``OUTCOMES`` lists them best first):
                    stall that persists (|alpha| > aero.alpha0 for longer than
                    stall_time_max while the airspeed is above stall_speed_min), or the
                    state became non-finite (the flight diverged)
-    incomplete     level flight not reached and held for level_dwell by the end
+    incomplete     level flight not reached and held for level_dwell by the end (a
+                   back-transition: hover not reached and held for hover_dwell)
     success        none of the above
     refused        not flown: the scenario or the design was refused (kept in tables,
                    left out of every rate)
@@ -30,6 +31,17 @@ the path angle Gamma (inertial: level over the ground) and alpha satisfy
 reached, else the longest hold minus level_dwell (negative). docs/outcomes.md gives the
 reasons for each default.
 
+Hover at a sample (a back-transition's end, in place of level flight; ``hover`` of
+outcome_metrics): the trailing means over hover_window [s] of the speed V over the
+ground and the pitch Theta, and the altitude h against the path's h-bar, satisfy
+
+    |V - V_h| <= hover_speed_band,  |Theta - 90 deg| <= hover_pitch_band,
+    |h - h-bar| <= hover_altitude_band
+
+``time_to_hover`` is the first t_H from which this holds for hover_dwell [s]; the
+``hover`` margin is defined as ``level``'s. A take-off is judged by ``level`` (no ``hover``
+metrics), a back-transition by ``hover`` (``level`` NaN, not judged).
+
 The functions take a FlightRecord of one flight, or of F flights (the flight first in every
 series) with a stacked model and configuration: every value is then an (F,) array.
 """
@@ -42,7 +54,7 @@ import numpy as np
 from ..criteria import OutcomeConfig, TrackingCriterion
 
 __all__ = ["OutcomeConfig", "TrackingCriterion", "Criterion", "CRITERIA", "OUTCOMES",
-           "REFUSED", "SEVERITY", "OUTCOME_EXIT_CODES", "JUDGING_HORIZON", "outcome_metrics", "tracking_metrics", "classify",
+           "REFUSED", "SEVERITY", "criteria_of", "OUTCOME_EXIT_CODES", "JUDGING_HORIZON", "outcome_metrics", "tracking_metrics", "classify",
            "classify_flights", "criterion_columns"]
 
 OUTCOMES = ("success", "incomplete", "lost_control", "fell")    # best first
@@ -65,6 +77,7 @@ class Criterion:
     outcome: str
     unit: str
     text: str
+    paths: tuple = ("takeoff", "back_transition")     # path.kind it judges
 
 
 CRITERIA = (
@@ -78,9 +91,16 @@ CRITERIA = (
     Criterion("stall", "lost_control", "s", "|alpha| > aero.alpha0 for longer than "
               "outcome.stall_time_max above outcome.stall_speed_min"),
     Criterion("level", "incomplete", "s", "level flight not reached and held for "
-              "outcome.level_dwell"),
+              "outcome.level_dwell", ("takeoff",)),
+    Criterion("hover", "incomplete", "s", "hover not reached and held for "
+              "outcome.hover_dwell", ("back_transition",)),
 )
 _BY_NAME = {c.name: c for c in CRITERIA}
+
+
+def criteria_of(kind):
+    """The criteria that judge a flight of path.kind ``kind``."""
+    return tuple(c for c in CRITERIA if kind in c.paths)
 
 
 def criterion_columns():
@@ -149,7 +169,7 @@ def _stall(stalled, t, limit):
 
 
 # -- the metrics -----------------------------------------------------------------------
-def outcome_metrics(t, state, alpha, airspeed, alpha0, VN, config):
+def outcome_metrics(t, state, alpha, airspeed, alpha0, VN, config, hover=None):
     """The criteria's margins and crossing times, ``time_to_level`` and ``diverged_at``.
 
     Parameters
@@ -161,12 +181,17 @@ def outcome_metrics(t, state, alpha, airspeed, alpha0, VN, config):
     alpha0 : float or (F,), deg. The plant's stall angle (aero.alpha0).
     VN : float or (F,), m/s. The level-flight speed of the path.
     config : OutcomeConfig (stacked for F flights).
+    hover : None for a take-off; for a back-transition (V_h [m/s], float or (F,); h-bar
+        [m], (n+1,) or (F, n+1), the path's altitude): ``hover`` is judged in place of
+        ``level``.
 
     Returns
     -------
     dict of floats (one flight) or (F,) arrays: ``<criterion>_margin`` and
-    ``<criterion>_at`` for each of CRITERIA (``ground``: NaN without a ground),
-    ``time_to_level`` [s] (NaN if never) and ``diverged_at`` [s] (NaN if finite).
+    ``<criterion>_at`` for each of CRITERIA (``ground``: NaN without a ground; ``level``
+    NaN on a back-transition; ``hover`` only there), ``time_to_level`` (and on a
+    back-transition ``time_to_hover``) [s] (NaN if never) and ``diverged_at`` [s] (NaN
+    if finite).
     """
     c = config
     h = -state[..., 1]
@@ -189,6 +214,12 @@ def outcome_metrics(t, state, alpha, airspeed, alpha0, VN, config):
     stalled = (np.abs(alpha) > np.radians(_column(alpha0))) & (
         airspeed > _column(c.stall_speed_min))
     out["stall_margin"], out["stall_at"] = _stall(stalled, t, c.stall_time_max)
+    if hover is not None:
+        nan = np.full(state.shape[:-2], np.nan)
+        out["time_to_level"] = out["level_margin"] = out["level_at"] = nan
+        out["time_to_hover"], out["hover_margin"], out["hover_at"] = _hover(
+            t, state, h, hover, c)
+        return out
     window = float(np.max(c.level_window))
     if np.any(np.asarray(c.level_window) != window):
         raise ValueError("outcome.level_window must be the same for every stacked flight")
@@ -201,6 +232,20 @@ def outcome_metrics(t, state, alpha, airspeed, alpha0, VN, config):
     out["time_to_level"], out["level_margin"], out["level_at"] = _level(
         level, t, c.level_dwell)
     return out
+
+
+def _hover(t, state, h, hover, c):
+    """(time_to_hover, margin [s], time of the verdict) of the hover condition."""
+    speed_h, h_ref = hover
+    window = float(np.max(c.hover_window))
+    if np.any(np.asarray(c.hover_window) != window):
+        raise ValueError("outcome.hover_window must be the same for every stacked flight")
+    speed = np.hypot(state[..., 2], state[..., 3])
+    speed_m, pitch_m = (_trailing_mean(x, t, window) for x in (speed, state[..., 4]))
+    hovering = ((np.abs(speed_m - _column(speed_h)) <= _column(c.hover_speed_band))
+                & (np.degrees(np.abs(pitch_m - np.pi / 2.0)) <= _column(c.hover_pitch_band))
+                & (np.abs(h - h_ref) <= _column(c.hover_altitude_band)))
+    return _level(hovering, t, c.hover_dwell)
 
 
 def tracking_metrics(t, state, h_ref, criterion):
@@ -230,7 +275,8 @@ def classify(metrics, k=None):
 
     if math.isfinite(value("diverged_at")):
         return "lost_control", (DIVERGED,)
-    broken = [c for c in CRITERIA if value(f"{c.name}_margin") < 0.0]
+    broken = [c for c in CRITERIA if f"{c.name}_margin" in metrics
+              and value(f"{c.name}_margin") < 0.0]
     if not broken:
         return "success", ()
     broken.sort(key=lambda c: -SEVERITY[c.outcome])

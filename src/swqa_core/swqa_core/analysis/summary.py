@@ -78,9 +78,10 @@ def format_outcome(metrics):
             cells.append(f"{c.name} {margin:+.3f} {c.unit}" + (" <" if margin < 0 else "")
                          + (f" at {when:.3f} s" if math.isfinite(when) else ""))
         if outcome == "incomplete":
-            ttl = metrics.get("time_to_level", math.nan)
-            cells.append("time to level " + (f"{ttl:.3f} s" if math.isfinite(ttl) else
-                                               "never"))
+            hover = math.isfinite(metrics.get("hover_margin", math.nan))
+            ttl = metrics.get("time_to_hover" if hover else "time_to_level", math.nan)
+            cells.append(("time to hover " if hover else "time to level ")
+                         + (f"{ttl:.3f} s" if math.isfinite(ttl) else "never"))
         lines.append(f"  {_CLASS_TITLES[outcome] + ':':14s} " + ", ".join(cells))
     return lines
 

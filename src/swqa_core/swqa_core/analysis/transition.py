@@ -18,7 +18,7 @@ import math
 import numpy as np
 
 from .metrics import scenario_metrics
-from .outcome import CRITERIA
+from .outcome import criteria_of
 
 __all__ = ["transition_metrics", "NEUTRAL_KEYS", "MARGIN_KEYS"]
 
@@ -28,7 +28,7 @@ NEUTRAL_KEYS = ("outcome", "criteria", "altitude_lost", "alpha_abs_max_deg", "st
                 "max_thrust_over_weight", "min_thrust", "final_speed", "final_gamma_deg",
                 "tracking_ok")
 # ... and why the outcome is what it is (the margin of each criterion, analysis.outcome).
-MARGIN_KEYS = tuple(f"{c.name}_margin" for c in CRITERIA)
+MARGIN_KEYS = tuple(f"{c.name}_margin" for c in criteria_of("takeoff"))   # take-offs
 
 
 def transition_metrics(record, scenario):

@@ -47,7 +47,7 @@ __all__ = ["METRICS", "SERIES", "SERIES_STEP", "DesignCache", "FlightOutcome",
 # wind and actuator models are NaN for the flights without them): the outcome's criteria
 # (margin and crossing time each, analysis.outcome), the path-tracking check, the rest.
 METRICS = (
-    *criterion_columns(), "time_to_level", "diverged_at", "tracking_ok",
+    *criterion_columns(), "time_to_level", "time_to_hover", "diverged_at", "tracking_ok",
     "tracking_altitude_margin", "tracking_altitude_at", "tracking_sink_rate_margin",
     "tracking_sink_rate_at", "vertical_force_margin", "iae_y", "iae_dy",
     "iae_y_l1", "iae_dy_l1", "max_position_error", "altitude_lost", "altitude_change", "sink_rate_max",
@@ -271,7 +271,8 @@ def _outcome(members, plants, flown, cache):
         path = stack([sc.path for sc in scenarios])
         out = flight_metrics(record, stack([p.model for p in plants]), path.t_N, path.VN,
                              stack([sc.tracking for sc in scenarios]),
-                             stack([sc.outcome for sc in scenarios]))
+                             stack([sc.outcome for sc in scenarios]),
+                             path.V_h if path.kind == "back_transition" else None)
     return out, record
 
 

@@ -167,8 +167,9 @@ def summary(directory):
     failed = [{"flight": int(data["flight"][i]), "outcome": outcome[i],
                "reasons": data["reasons"][i], **{c: data[c][i] for c in varied}}
               for i in np.flatnonzero(flew & (outcome != "success"))]
+    judged = _judged(data, flew)
     ranking = {}
-    for crit in CRITERIA:
+    for crit in judged:
         margin = data[f"{crit.name}_margin"].astype(float)
         ok = flew & np.isfinite(margin)
         order = np.flatnonzero(ok)[np.argsort(margin[ok], kind="stable")][:5]
@@ -181,7 +182,7 @@ def summary(directory):
         values = data[m][flew].astype(float)
         values = values[np.isfinite(values)]
         percentiles[m] = np.percentile(values, _PERCENTILES).tolist() if values.size else None
-    margins = [f"{c.name}_margin" for c in CRITERIA]
+    margins = [f"{c.name}_margin" for c in judged]
     sensitivity = {m: {c: rank_correlation(data[c][flew], data[m][flew]) for c in distinct}
                    for m in margins}
     failing = (outcome[flew] != "success").astype(float)
@@ -193,7 +194,20 @@ def summary(directory):
             "reasons": reasons, "bins": bins, "failed": failed, "ranking": ranking,
             "percentiles": percentiles, "sensitivity": sensitivity,
             "against_failure": against_failure, "influential": ranked[:2],
-            "numeric": numeric, "other": other, "distinct": distinct}
+            "numeric": numeric, "other": other, "distinct": distinct,
+            "criteria": [c.name for c in judged]}
+
+
+def _judged(data, flew):
+    """The criteria that judge the campaign's flights: every criterion of every path, and
+    ``level`` or ``hover`` (analysis.outcome.criteria_of) when some flight has its margin."""
+    out = []
+    for c in CRITERIA:
+        column = f"{c.name}_margin"
+        if len(c.paths) > 1 or (column in data and np.isfinite(
+                data[column][flew].astype(float)).any()):
+            out.append(c)
+    return out
 
 
 def _fmt(value):
@@ -294,7 +308,7 @@ def write_report(directory, prefix="report", figures_dir=None):
               "the worst):", ""]
     lines += markdown_table(["criterion", "breaks", "flights"],
                             [[c.name, c.outcome, s["reasons"].get(c.name, 0)]
-                             for c in CRITERIA])
+                             for c in CRITERIA if c.name in s["criteria"]])
     lines += ["", "## Outcomes per bin of each varied key"] + _bins_tables(s)
     lines += ["", f"## Flights that did not succeed ({len(s['failed'])})", ""]
     lines += _failed_table(s) if s["failed"] else ["none"]

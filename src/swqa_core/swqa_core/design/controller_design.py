@@ -4,7 +4,10 @@ Gain source ``abar``: ``printed`` designs F on the paper's printed (V.2), which 
 paper's own F (V.4); ``paper`` or ``jacobian`` design on A-bar = A_qj of that model. The
 stability condition (IV.4) is checked on one consistent model (``check_model``): its own
 A-bar = A_qj, its P0, and its A_qk, for k = 1..N as in the paper; lambda_0 (hover, t_0)
-is reported too but, as in the paper, not required.
+is reported too but, as in the paper, not required. On a back-transition (path.kind) the
+path runs the other way, from level flight at t_0 to hover at t_N, and the check is its
+mirror: k = 0..N-1, the models of the intervals' frames Theta-bar(t_k) the law flies in;
+lambda_N (hover, t_N) is reported, not required (``checked_intervals``).
 """
 
 from dataclasses import dataclass, field
@@ -21,7 +24,7 @@ from ..model.params import AircraftParams
 from ..schema import ConstraintError, param, section
 
 __all__ = ["DesignConfig", "FilterConfig", "ControllerDesign", "design_controller",
-           "ABAR_SOURCES"]
+           "ABAR_SOURCES", "checked_intervals"]
 
 ABAR_SOURCES = ("printed",) + DESIGN_MODELS
 
@@ -94,6 +97,13 @@ class ControllerDesign:
         return self.design.gain
 
 
+def checked_intervals(path_config):
+    """The k of (IV.4)'s check: 1..N on a take-off (t_0 is hover), 0..N-1 on a
+    back-transition (t_N is hover)."""
+    n = path_config.N
+    return range(0, n) if path_config.kind == "back_transition" else range(1, n + 1)
+
+
 def design_controller(path, config=DesignConfig(), filter_config=FilterConfig(), enforce=True):
     """Design F, check (IV.4) for k = 1..N, and design the Beard-Jones filter.
 
@@ -109,7 +119,8 @@ def design_controller(path, config=DesignConfig(), filter_config=FilterConfig(),
     design = lq_design(ABAR_V2, b, q0, r) if config.abar == "printed" else check
     margins = stability_margins(check, models)
     if enforce:
-        check_stability(margins[1:], first_k=1)
+        ks = checked_intervals(path.config)
+        check_stability(margins[ks.start:ks.stop], first_k=ks.start)
     fc = filter_config
     bj = design_beard_jones(design.abar, b, design.gain, fc.coefficients(),
                             poles=designed_poles(fc.rho_x, fc.rho_z, fc.r),

@@ -1,4 +1,19 @@
-"""The take-off path (V.1), its positions (II.4), trim values (II.7)-(II.10), partition t_k.
+"""The take-off path (V.1), its positions (II.4), trim values (II.7)-(II.10), partition t_k;
+and beside it the back-transition (level flight back to hover, docs/back-transition.md).
+
+``path.kind`` chooses the family. ``takeoff`` is (V.1): V-bar from V_0 up to V_N and
+Gamma-bar from pi/2 down to 0 over t_N. ``back_transition`` has (V.1)'s cosine shape the
+other way: over t_N (the back-transition's t_B)
+
+    V-bar(t)     = V_N + (V_h - V_N) (1 - cos(pi t / t_N)) / 2
+    Gamma-bar(t) = Gamma_end (1 - cos(pi t / t_N)) / 2
+
+from level flight at V_N to the hover speed V_h on the path angle Gamma_end (pi/2: the
+take-off flown backwards, a climbing deceleration; 0: a level deceleration), with zero
+rates at both ends, held at (V_h, Gamma_end) after t_N; its partition is the take-off's
+mirrored, t_k = t_N (1 - (1 - k/N)^e), dense where it ends in hover. A back-transition
+whose trim is infeasible somewhere (F-bar < 0, abs(alpha-bar) > 90 deg, no trim) is
+refused when the path is built (``DesignError`` naming the time and the quantity).
 
 All angles in radians, earth axes with Z down. ``ReferencePath.sample(t)`` returns one
 ``ReferenceSample``: a pure function of t, so the offline simulation and the reference
@@ -12,13 +27,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import DesignError
 from ..schema import param
 from .trim import TRIM_METHODS, solve_trim
 
 __all__ = ["PathConfig", "ReferenceSample", "ReferencePath", "PITCH_RATE_MODES",
-           "partition_times", "MESSAGE_FIELDS"]
+           "PATH_KINDS", "partition_times", "MESSAGE_FIELDS", "check_feasible"]
 
 PITCH_RATE_MODES = ("paper", "exact")
+PATH_KINDS = ("takeoff", "back_transition")
+# [rad] The largest abs(alpha-bar) a trim may have: beyond it the thrust points against
+# the flight (and the paper's linear aerodynamics have long stopped meaning anything).
+ALPHA_TRIM_MAX = math.pi / 2.0
+# Samples of the feasibility check of a back-transition: t_N i / FEASIBILITY_SAMPLES.
+FEASIBILITY_SAMPLES = 2000
 
 # Gauss-Legendre nodes and weights on [-1, 1] for the position quadrature.
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
@@ -38,11 +60,27 @@ class PathConfig:
                       choices=TRIM_METHODS)
     pitch_rate: str = param("paper", "", "reference pitch rate: paper (dGamma/dt) or exact "
                             "(d(Gamma + alpha)/dt)", choices=PITCH_RATE_MODES)
+    kind: str = param("takeoff", "", "path family: takeoff (V.1), V0 -> VN, or "
+                      "back_transition, VN -> V_h, Gamma 0 -> gamma_end, over t_N",
+                      choices=PATH_KINDS)
+    V_h: float = param(1.0, "m/s", "back_transition: hover speed at the end of the path",
+                       gt=0.0, follows="path.V0")
+    gamma_end: float = param(90.0, "deg", "back_transition: path angle at the end (90: "
+                             "the take-off reversed, 0: a level deceleration)",
+                             ge=0.0, le=90.0)
+
+    @property
+    def back(self):
+        """True for a back-transition path."""
+        return self.kind == "back_transition"
 
 
 def partition_times(config):
-    """t_k = t_N (k/N)^e for k = 0..N: (N+1,) ndarray [s] (reading 5 of the notes)."""
+    """t_k = t_N (k/N)^e for k = 0..N: (N+1,) ndarray [s] (reading 5 of the notes); for a
+    back-transition the mirror image t_N (1 - (1 - k/N)^e), dense near hover at t_N."""
     k = np.arange(config.N + 1, dtype=float)
+    if config.kind == "back_transition":
+        return config.t_N * (1.0 - ((config.N - k) / config.N) ** config.partition_exponent)
     return config.t_N * (k / config.N) ** config.partition_exponent
 
 
@@ -93,6 +131,8 @@ class ReferencePath:
     def __init__(self, model, config=PathConfig()):
         self.model = model
         self.config = config
+        if config.kind == "back_transition":
+            check_feasible(self)
         self.partition = partition_times(config)
         self._frame_angles = [self._theta_bar(tk) for tk in self.partition]
         self._cell = config.t_N / 1000.0
@@ -119,6 +159,8 @@ class ReferencePath:
         the central differences of pitch_rate ``exact`` at the end of the path).
         """
         c = self.config
+        if c.kind == "back_transition":
+            return self._back_shape(t, hold)
         if hold and t >= c.t_N:
             return c.VN, 0.0, 0.0, 0.0, 0.0
         w = math.pi / c.t_N
@@ -129,6 +171,22 @@ class ReferencePath:
         gamma = math.pi / 2.0 - (math.pi / 4.0) * (1.0 - cos_wt)
         gamma_rate = -math.pi ** 2 * sin_wt / (4.0 * c.t_N)
         gamma_accel = -math.pi ** 3 * cos_wt / (4.0 * c.t_N ** 2)
+        return speed, speed_rate, gamma, gamma_rate, gamma_accel
+
+    def _back_shape(self, t, hold):
+        """The back-transition's (V, dV/dt, Gamma, dGamma/dt, d2Gamma/dt2) at t [s]."""
+        c = self.config
+        gamma_end = math.radians(c.gamma_end)
+        if hold and t >= c.t_N:
+            return c.V_h, 0.0, gamma_end, 0.0, 0.0
+        w = math.pi / c.t_N
+        cos_wt = math.cos(w * t)
+        sin_wt = math.sin(w * t)
+        speed = c.VN + (c.V_h - c.VN) * (1.0 - cos_wt) / 2.0
+        speed_rate = math.pi * (c.V_h - c.VN) * sin_wt / (2.0 * c.t_N)
+        gamma = gamma_end * (1.0 - cos_wt) / 2.0
+        gamma_rate = math.pi * gamma_end * sin_wt / (2.0 * c.t_N)
+        gamma_accel = math.pi ** 2 * gamma_end * cos_wt / (2.0 * c.t_N ** 2)
         return speed, speed_rate, gamma, gamma_rate, gamma_accel
 
     def _velocity(self, t):
@@ -152,6 +210,10 @@ class ReferencePath:
             return (0.0, 0.0) if t == 0.0 else self._integral(0.0, t)
         grid_x, grid_z = self._positions()
         if t >= c.t_N:
+            if c.kind == "back_transition":
+                gamma_end = math.radians(c.gamma_end)
+                return (grid_x[-1] + c.V_h * math.cos(gamma_end) * (t - c.t_N),
+                        grid_z[-1] - c.V_h * math.sin(gamma_end) * (t - c.t_N))
             return grid_x[-1] + c.VN * (t - c.t_N), grid_z[-1]
         j = min(int(t / self._cell), len(grid_x) - 2)
         if t == j * self._cell:      # on the grid (every 200 Hz tick of a 5 s path)
@@ -181,6 +243,10 @@ class ReferencePath:
         rate = (a_m2 - 8.0 * a_m1 + 8.0 * a_p1 - a_p2) / (12.0 * h)
         accel = (-a_m2 + 16.0 * a_m1 - 30.0 * a_0 + 16.0 * a_p1 - a_p2) / (12.0 * h * h)
         return rate, accel
+
+    def end_conditions(self):
+        """{"start": ReferenceSample at 0, "end": at t_N}: the path's two ends."""
+        return {"start": self.sample(0.0), "end": self.sample(self.config.t_N)}
 
     # -- partition ------------------------------------------------------------------
     def interval(self, t):
@@ -242,3 +308,28 @@ class ReferencePath:
             theta=gamma + alpha, theta_rate=theta_rate, theta_accel=theta_accel, alpha=alpha,
             thrust=thrust, moment=moment, lift=lift, drag=drag, aero_moment=aero_m,
             interval=k, frame_angle=self._frame_angles[k])
+
+
+def check_feasible(path):
+    """Raise DesignError (one line, naming the time and the quantity) at the first of
+    FEASIBILITY_SAMPLES + 1 instants of [0, t_N] where the path's trim is infeasible:
+    no trim (the exact solution does not converge, or a value is not finite), F-bar < 0
+    (the rotors cannot pull backwards) or abs(alpha-bar) > 90 deg."""
+    c = path.config
+    where = (f"path.kind {c.kind}, t_N = {c.t_N:g} s, V_N = {c.VN:g} m/s, V_h = "
+             f"{c.V_h:g} m/s, gamma_end = {c.gamma_end:g} deg, trim {c.trim}")
+    for i in range(FEASIBILITY_SAMPLES + 1):
+        t = c.t_N * i / FEASIBILITY_SAMPLES
+        try:
+            alpha, thrust = path._trim_at(t)[:2]
+        except DesignError:
+            raise DesignError(f"infeasible path: no trim (the exact trim does not converge) "
+                              f"at t = {t:.3f} s ({where})") from None
+        if not (math.isfinite(alpha) and math.isfinite(thrust)):
+            raise DesignError(f"infeasible path: trim not finite at t = {t:.3f} s ({where})")
+        if abs(alpha) > ALPHA_TRIM_MAX:
+            raise DesignError(f"infeasible path: trim alpha-bar = {math.degrees(alpha):.1f} deg "
+                              f"beyond +-90 deg at t = {t:.3f} s ({where})")
+        if thrust < 0.0:
+            raise DesignError(f"infeasible path: trim thrust F-bar = {thrust:.3f} N < 0 at "
+                              f"t = {t:.3f} s ({where})")

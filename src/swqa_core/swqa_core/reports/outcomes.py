@@ -23,7 +23,7 @@ from pathlib import Path
 
 from ..analysis.docblocks import markdown_table, print_blocks, update_blocks
 from ..analysis.metrics import scenario_metrics
-from ..analysis.outcome import CRITERIA, OUTCOMES
+from ..analysis.outcome import OUTCOMES, criteria_of
 from ..campaign.examples import run_examples
 from ..campaign.parallel import run_campaign
 from ..campaign.report import rate_text, summary
@@ -93,6 +93,10 @@ def campaign_rows(runs):
     return markdown_table(["campaign", "flown", "former: no fall", *OUTCOMES], rows)
 
 
+# The shipped campaigns fly the take-off: its criteria.
+_LIMIT_CRITERIA = criteria_of("takeoff")
+
+
 def limit_rows(runs):
     """One row per campaign: the smallest margin of each criterion over its flown
     flights (how close the nearest flight came to the limit; negative: beyond it)."""
@@ -102,12 +106,12 @@ def limit_rows(runs):
         table = CampaignDirectory(directory).table().to_pydict()
         flown = [k for k, o in enumerate(table["outcome"]) if o != "refused"]
         cells = []
-        for c in CRITERIA:
+        for c in _LIMIT_CRITERIA:
             values = [table[f"{c.name}_margin"][k] for k in flown]
             values = [v for v in values if v is not None and math.isfinite(v)]
             cells.append(f"{min(values):+.3g} {c.unit}" if values else "-")
         rows.append([name, s["flown"], *cells])
-    return markdown_table(["campaign", "flown", *(c.name for c in CRITERIA)], rows)
+    return markdown_table(["campaign", "flown", *(c.name for c in _LIMIT_CRITERIA)], rows)
 
 
 def run_variants(directory, variants=VARIANTS, campaign=VARIANT_CAMPAIGN):

@@ -59,7 +59,8 @@ class Scenario:
     aircraft: AircraftParams = section(AircraftParams, "the real aircraft: what the plant flies")
     aero: AeroConfig = section(AeroConfig, "the plant's aerodynamic coefficients: paper or "
                                "stall (docs/models.md)")
-    path: PathConfig = section(PathConfig, "the take-off path (V.1) and its trim")
+    path: PathConfig = section(PathConfig, "the reference path, take-off (V.1) or "
+                               "back-transition, and its trim")
     design: DesignConfig = section(DesignConfig, "the LQ design (IV.2)-(IV.5)")
     filter: FilterConfig = section(FilterConfig, "the Beard-Jones filter (IV.7)")
     controller: ControllerConfig = section(ControllerConfig, "the control law flown: lq, trim, "
@@ -97,9 +98,9 @@ class Scenario:
     def controller_design(self, path=None, enforce=True):
         """The LQ design (and Beard-Jones filter) on the design model; a DesignError says
         which check failed and on which model of the aircraft."""
+        path = path or self.reference_path()     # an infeasible path says so itself
         try:
-            return design_controller(path or self.reference_path(), self.design, self.filter,
-                                     enforce=enforce)
+            return design_controller(path, self.design, self.filter, enforce=enforce)
         except DesignError as exc:
             a = self.design.aircraft
             raise DesignError(
