@@ -328,7 +328,7 @@ def check_feasible(path):
         if not (math.isfinite(alpha) and math.isfinite(thrust)):
             raise DesignError(f"infeasible path: trim not finite at t = {t:.3f} s ({where})")
         if abs(alpha) > ALPHA_TRIM_MAX:
-            raise DesignError(f"infeasible path: trim alpha-bar = {math.degrees(alpha):.1f} deg "
+            raise DesignError(f"infeasible path: trim alpha-bar = {math.degrees(alpha):.2f} deg "
                               f"beyond +-90 deg at t = {t:.3f} s ({where})")
         if thrust < 0.0:
             raise DesignError(f"infeasible path: trim thrust F-bar = {thrust:.3f} N < 0 at "
