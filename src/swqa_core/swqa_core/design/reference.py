@@ -11,7 +11,8 @@ other way: over t_N (the back-transition's t_B)
 from level flight at V_N to the hover speed V_h on the path angle Gamma_end (pi/2: the
 take-off flown backwards, a climbing deceleration; 0: a level deceleration), with zero
 rates at both ends, held at (V_h, Gamma_end) after t_N; its partition is the take-off's
-mirrored, t_k = t_N (1 - (1 - k/N)^e), dense where it ends in hover. A back-transition
+mirrored, t_k = t_N (1 - (1 - k/N)^e), dense near level flight as the take-off's is (where
+A-bar is), its last interval reaching to hover. A back-transition
 whose trim is infeasible somewhere (F-bar < 0, abs(alpha-bar) > 90 deg, no trim) is
 refused when the path is built (``DesignError`` naming the time and the quantity).
 
@@ -48,7 +49,8 @@ _GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
 
 @dataclass(frozen=True)
 class PathConfig:
-    """The take-off path (V.1), its partition t_k = t_N (k/N)^e and its trim."""
+    """The path: the take-off (V.1) or the back-transition (``kind``), its partition t_k
+    and its trim."""
 
     t_N: float = param(5.0, "s", "transition time of the path (V.1)", gt=0.0)
     V0: float = param(1.0, "m/s", "initial reference speed", gt=0.0)
@@ -77,7 +79,7 @@ class PathConfig:
 
 def partition_times(config):
     """t_k = t_N (k/N)^e for k = 0..N: (N+1,) ndarray [s] (reading 5 of the notes); for a
-    back-transition the mirror image t_N (1 - (1 - k/N)^e), dense near hover at t_N."""
+    back-transition the mirror image t_N (1 - (1 - k/N)^e), dense near level flight at 0."""
     k = np.arange(config.N + 1, dtype=float)
     if config.kind == "back_transition":
         return config.t_N * (1.0 - ((config.N - k) / config.N) ** config.partition_exponent)
@@ -243,10 +245,6 @@ class ReferencePath:
         rate = (a_m2 - 8.0 * a_m1 + 8.0 * a_p1 - a_p2) / (12.0 * h)
         accel = (-a_m2 + 16.0 * a_m1 - 30.0 * a_0 + 16.0 * a_p1 - a_p2) / (12.0 * h * h)
         return rate, accel
-
-    def end_conditions(self):
-        """{"start": ReferenceSample at 0, "end": at t_N}: the path's two ends."""
-        return {"start": self.sample(0.0), "end": self.sample(self.config.t_N)}
 
     # -- partition ------------------------------------------------------------------
     def interval(self, t):
