@@ -184,8 +184,47 @@ def test_b2_real_is_s2_real_on_the_back_transition():
     assert all(b2_real[k] == b1[k] for k in differ if k.startswith(("path.", "design.")))
 
 
+# -- a whole flight -------------------------------------------------------------------------
+def test_the_mission_switches_from_take_off_to_back_transition_bumplessly():
+    m1 = load_scenario("M1")
+    path = m1.reference_path()
+    switch = path.switch
+    assert switch == 10.0 and path.end == 20.0
+    before, after = path.sample(switch), path.sample(switch + 1e-9)
+    for name in ("X", "Z", "X_dot", "Z_dot", "speed", "gamma", "alpha", "thrust", "theta",
+                 "lift", "drag"):
+        assert getattr(after, name) == pytest.approx(getattr(before, name), rel=1e-8,
+                                                     abs=1e-7), name
+    assert abs(after.moment - before.moment) < 5e-3       # I_y d2Gamma-bar/dt2 only
+    assert abs(after.frame_angle - before.frame_angle) < math.radians(1.0)
+    assert (before.interval, after.interval) == (9, 10)
+    # Each phase is its own path: the take-off of S1, the back-transition of B1.
+    s1, b1 = load_scenario("S1").reference_path(), load_scenario("B1").reference_path()
+    assert path.sample(3.0).alpha == s1.sample(3.0).alpha
+    assert path.sample(13.0).alpha == b1.sample(3.0).alpha
+    assert path.sample(13.0).Z - path.sample(switch).Z == pytest.approx(
+        b1.sample(3.0).Z, abs=1e-12)
+
+
+def test_the_mission_checks_iv4_on_both_phases():
+    assert load_scenario("M1").controller_design() is not None
+    coarser = load_scenario("M1", {"path.back_partition_exponent": 0.208})
+    with pytest.raises(DesignError, match=r"back_transition phase: stability condition "
+                                          r"\(IV.4\) fails for k=9"):
+        coarser.controller_design()
+
+
+def test_the_mission_reaches_hover_after_its_back_transition():
+    m1 = load_scenario("M1")
+    m = scenario_metrics(simulate(m1).record, m1)
+    assert m["outcome"] == "success"
+    b1 = load_scenario("B1")
+    alone = scenario_metrics(simulate(b1).record, b1)
+    assert m["time_to_hover"] == pytest.approx(10.0 + alone["time_to_hover"], abs=0.1)
+
+
 # -- through the graph -------------------------------------------------------------------
-@pytest.mark.parametrize("name", ["B1", "B2"])
+@pytest.mark.parametrize("name", ["B1", "B2", "M1"])
 def test_graph_and_offline_fly_the_back_transition_alike(tmp_path, name):
     out = tmp_path / "summary.json"
     env = dict(os.environ)
@@ -201,7 +240,7 @@ def test_graph_and_offline_fly_the_back_transition_alike(tmp_path, name):
     assert metric_differences(summary["metrics"], offline, 1e-9) == []
     assert summary["metrics"]["outcome"] == "success" and "outcome: success" in proc.stdout
     assert "time to hover" in proc.stdout and not summary["failures"]
-    assert summary["counts"]["/swqa/plant/state"] == 3001
+    assert summary["counts"]["/swqa/plant/state"] == sc.simulation.control_steps + 1
 
 
 # -- the generated blocks of docs/back-transition.md ---------------------------------------

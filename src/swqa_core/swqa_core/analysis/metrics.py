@@ -22,7 +22,7 @@ from ..batch import ARRAY, stack
 from .outcome import (OutcomeConfig, TrackingCriterion, classify, classify_flights,
                       outcome_metrics, tracking_metrics)
 
-__all__ = ["flight_metrics", "scenario_metrics"]
+__all__ = ["flight_metrics", "scenario_metrics", "hover_of"]
 
 def _trapezoid(values, t, until=None):
     """Trapezoidal integral over the last axis of ``values`` sampled at ``t``; with
@@ -45,7 +45,7 @@ def _value(x):
 
 
 def flight_metrics(record, model, t_N, VN, tracking=TrackingCriterion(),
-                   outcome=OutcomeConfig(), hover_speed=None):
+                   outcome=OutcomeConfig(), hover=None):
     """Metrics of one flight as a flat dict of floats (angles in degrees where named _deg);
     of F flights (a record with the flight first, a stacked model and configurations) a
     dict of (F,) arrays. ``outcome`` and ``criteria`` are the class and the broken
@@ -60,8 +60,9 @@ def flight_metrics(record, model, t_N, VN, tracking=TrackingCriterion(),
     ``wind_{x,z}_{min,max}`` [m/s] and ``final_airspeed``; with commanded and actual
     thrust series ``{commanded,actual}_thrust_{min,max}`` [N]. ``final_speed`` and
     ``final_gamma_deg`` are of the inertial velocity (the path's V and Gamma).
-    ``hover_speed`` (V_h [m/s]): the path is a back-transition, judged by ``hover``
-    against V_h and the reference's altitude instead of ``level`` (analysis.outcome).
+    ``hover`` ((V_h [m/s], from [s]), ``hover_of``): the path ends in hover, judged by
+    ``hover`` against V_h and the reference's altitude from that time on instead of
+    ``level`` (analysis.outcome).
     """
     t, st, r = record.t, record.state, record.ref
     if model.xp is not ARRAY:
@@ -86,7 +87,8 @@ def flight_metrics(record, model, t_N, VN, tracking=TrackingCriterion(),
     upward_ref = _per_flight(params.mass) * (_per_flight(params.gravity) - r["Z_ddot"])
     late = t >= 0.5
     above = np.abs(alpha[..., :-1]) > _per_flight(np.radians(model.aero.alpha0))
-    hover = None if hover_speed is None else (hover_speed, h_ref)
+    if hover is not None:
+        hover = (hover[0], h_ref, hover[1])
     out = outcome_metrics(t, st, alpha, air.speed.T, model.aero.alpha0, VN, outcome, hover)
     out.update(tracking_metrics(t, st, h_ref, tracking))
     out.update({
@@ -139,4 +141,13 @@ def scenario_metrics(record, scenario):
     back-transition), and the scenario's ``tracking`` and ``outcome`` sections."""
     path = scenario.path
     return flight_metrics(record, scenario.model(), path.t_N, path.VN, scenario.tracking,
-                          scenario.outcome, path.V_h if path.back else None)
+                          scenario.outcome, hover_of(path))
+
+
+def hover_of(path):
+    """(V_h [m/s], the time from which hover is judged [s]) of a PathConfig (stacked or
+    not) that ends in hover: 0 for a back-transition, the start of the back-transition
+    for a mission; None for a take-off."""
+    if path.kind == "takeoff":
+        return None
+    return path.V_h, (path.t_N + path.cruise_time if path.kind == "mission" else 0.0)

@@ -181,9 +181,10 @@ def outcome_metrics(t, state, alpha, airspeed, alpha0, VN, config, hover=None):
     alpha0 : float or (F,), deg. The plant's stall angle (aero.alpha0).
     VN : float or (F,), m/s. The level-flight speed of the path.
     config : OutcomeConfig (stacked for F flights).
-    hover : None for a take-off; for a back-transition (V_h [m/s], float or (F,); h-bar
-        [m], (n+1,) or (F, n+1), the path's altitude): ``hover`` is judged in place of
-        ``level``.
+    hover : None for a take-off; for a path that ends in hover (V_h [m/s], float or
+        (F,); h-bar [m], (n+1,) or (F, n+1), the path's altitude; the time [s] from
+        which hover counts, float or (F,): a mission starts in hover): ``hover`` is
+        judged in place of ``level``.
 
     Returns
     -------
@@ -236,7 +237,7 @@ def outcome_metrics(t, state, alpha, airspeed, alpha0, VN, config, hover=None):
 
 def _hover(t, state, h, hover, c):
     """(time_to_hover, margin [s], time of the verdict) of the hover condition."""
-    speed_h, h_ref = hover
+    speed_h, h_ref, start = hover
     window = float(np.max(c.hover_window))
     if np.any(np.asarray(c.hover_window) != window):
         raise ValueError("outcome.hover_window must be the same for every stacked flight")
@@ -244,7 +245,8 @@ def _hover(t, state, h, hover, c):
     speed_m, pitch_m = (_trailing_mean(x, t, window) for x in (speed, state[..., 4]))
     hovering = ((np.abs(speed_m - _column(speed_h)) <= _column(c.hover_speed_band))
                 & (np.degrees(np.abs(pitch_m - np.pi / 2.0)) <= _column(c.hover_pitch_band))
-                & (np.abs(h - h_ref) <= _column(c.hover_altitude_band)))
+                & (np.abs(h - h_ref) <= _column(c.hover_altitude_band))
+                & (t >= _column(start) - 1e-9))
     return _level(hovering, t, c.hover_dwell)
 
 

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..analysis.metrics import flight_metrics, scenario_metrics
+from ..analysis.metrics import flight_metrics, hover_of, scenario_metrics
 from ..sim.record import REF_FIELDS
 from ..analysis.outcome import REFUSED, criterion_columns, describe
 from ..batch import stack
@@ -272,7 +272,7 @@ def _outcome(members, plants, flown, cache):
         out = flight_metrics(record, stack([p.model for p in plants]), path.t_N, path.VN,
                              stack([sc.tracking for sc in scenarios]),
                              stack([sc.outcome for sc in scenarios]),
-                             path.V_h if path.kind == "back_transition" else None)
+                             hover_of(path))
     return out, record
 
 

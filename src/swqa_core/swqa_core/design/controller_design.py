@@ -16,7 +16,7 @@ import numpy as np
 
 from .beard_jones import (FRAME_SWITCH_POLICIES, GAIN_SOURCES, BeardJonesGains,
                           coefficients_from_poles, design_beard_jones, designed_poles)
-from ..errors import ParameterError
+from ..errors import DesignError, ParameterError
 from .linear_model import DESIGN_MODELS, input_matrix, model_matrices
 from .lq_design import check_stability, lq_design, stability_margins
 from ..paper_values import ABAR_V2, BJ_GAINS
@@ -107,8 +107,13 @@ def checked_intervals(path_config):
 def design_controller(path, config=DesignConfig(), filter_config=FilterConfig(), enforce=True):
     """Design F, check (IV.4) for k = 1..N, and design the Beard-Jones filter.
 
+    A mission (design.mission.MissionPath) is designed on its first phase, the take-off
+    (``margins`` are its), and its back-transition checked with the same design.
+
     Raises DesignError naming the k that violates (IV.4) when ``enforce`` is true.
     """
+    phases = getattr(path, "phases", (path,))
+    path = phases[0]                                # a mission: its take-off
     b = input_matrix(path.model.params)
     n = len(path.partition) - 1
     if config.j > n:
@@ -121,6 +126,13 @@ def design_controller(path, config=DesignConfig(), filter_config=FilterConfig(),
     if enforce:
         ks = checked_intervals(path.config)
         check_stability(margins[ks.start:ks.stop], first_k=ks.start)
+        for phase in phases[1:]:                        # a mission's back-transition
+            ks = checked_intervals(phase.config)
+            phase_margins = stability_margins(check, model_matrices(phase, config.check_model))
+            try:
+                check_stability(phase_margins[ks.start:ks.stop], first_k=ks.start)
+            except DesignError as exc:
+                raise DesignError(f"{phase.config.kind} phase: {exc}") from None
     fc = filter_config
     bj = design_beard_jones(design.abar, b, design.gain, fc.coefficients(),
                             poles=designed_poles(fc.rho_x, fc.rho_z, fc.r),

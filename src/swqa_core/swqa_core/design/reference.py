@@ -36,7 +36,7 @@ __all__ = ["PathConfig", "ReferenceSample", "ReferencePath", "PITCH_RATE_MODES",
            "PATH_KINDS", "partition_times", "MESSAGE_FIELDS", "check_feasible"]
 
 PITCH_RATE_MODES = ("paper", "exact")
-PATH_KINDS = ("takeoff", "back_transition")
+PATH_KINDS = ("takeoff", "back_transition", "mission")
 # [rad] The largest abs(alpha-bar) a trim may have: beyond it the thrust points against
 # the flight (and the paper's linear aerodynamics have long stopped meaning anything).
 ALPHA_TRIM_MAX = math.pi / 2.0
@@ -62,19 +62,26 @@ class PathConfig:
                       choices=TRIM_METHODS)
     pitch_rate: str = param("paper", "", "reference pitch rate: paper (dGamma/dt) or exact "
                             "(d(Gamma + alpha)/dt)", choices=PITCH_RATE_MODES)
-    kind: str = param("takeoff", "", "path family: takeoff (V.1), V0 -> VN, or "
-                      "back_transition, VN -> V_h, Gamma 0 -> gamma_end, over t_N",
+    kind: str = param("takeoff", "", "path family: takeoff (V.1), V0 -> VN; "
+                      "back_transition, VN -> V_h, Gamma 0 -> gamma_end, over t_N; or "
+                      "mission: take-off, cruise, back-transition (design.mission)",
                       choices=PATH_KINDS)
     V_h: float = param(1.0, "m/s", "back_transition: hover speed at the end of the path",
                        gt=0.0, follows="path.V0")
     gamma_end: float = param(90.0, "deg", "back_transition: path angle at the end (90: "
                              "the take-off reversed, 0: a level deceleration)",
                              ge=0.0, le=90.0)
+    cruise_time: float = param(5.0, "s", "mission: level flight at VN between the take-off "
+                               "(t_N) and the back-transition", ge=0.0)
+    back_time: float = param(10.0, "s", "mission: duration of the back-transition",
+                             gt=0.0)
+    back_partition_exponent: float = param(0.207, "-", "mission: e of the back-"
+                                           "transition's partition", gt=0.0)
 
     @property
     def back(self):
-        """True for a back-transition path."""
-        return self.kind == "back_transition"
+        """True for a path that ends in hover (a back-transition, a mission)."""
+        return self.kind != "takeoff"
 
 
 def partition_times(config):

@@ -9,7 +9,7 @@ Blocks: ``bt_ends`` (B1's path at its two ends beside the take-off's S1 at its e
 (the (IV.4) margins of B1, as the paper's Table I), ``bt_level_table`` (the same of the
 level deceleration ``LEVEL``), ``bt_family`` (other path angles, durations and hover
 speeds: refused, or their partition's exponent and margins), ``bt_flights`` (B1, B2,
-B2_real offline, and two variants) and ``bt_campaign`` (the 200 flights of
+B2_real offline, two variants, and the whole flight M1) and ``bt_campaign`` (the 200 flights of
 B2_real_turbulence_noise).
 
 The exponent e of the partition is chosen as the paper's 475/1918 satisfies (IV.4): the
@@ -53,7 +53,8 @@ LEVEL = {"path.gamma_end": 0.0, "path.t_N": 30.0, "path.V_h": 4.0,
 FLIGHTS = (("B1", "B1", {}), ("B2", "B2", {}), ("B2_real", "B2_real", {}),
            ("B2_real without (V.6)", "B2_real", {"disturbance.type": "none"}),
            ("B1, level deceleration to 4 m/s in 30 s", "B1",
-            {**LEVEL, "simulation.duration": 35.0}))
+            {**LEVEL, "simulation.duration": 35.0}),
+           ("M1 (whole flight, 25 s)", "M1", {}))
 # (gamma_end [deg], t_N [s], V_h [m/s]) of the paths of the family, on B1's other keys.
 FAMILY = ((90.0, 10.0, 1.0), (60.0, 10.0, 1.0), (45.0, 10.0, 1.0), (30.0, 10.0, 1.0),
           (0.0, 10.0, 1.0), (90.0, 5.0, 1.0), (90.0, 8.0, 1.0),

@@ -27,6 +27,7 @@ import yaml
 from ..criteria import OutcomeConfig, TrackingCriterion
 from ..control.factory import ControllerConfig
 from ..design.controller_design import DesignConfig, FilterConfig, design_controller
+from ..design.mission import MissionPath
 from ..design.reference import PathConfig, ReferencePath
 from ..errors import DesignError, ParameterError
 from ..model.actuators import ActuatorConfig
@@ -92,7 +93,10 @@ class Scenario:
         return LongitudinalModel(self.design.aircraft)
 
     def reference_path(self, model=None):
-        """The path and its trim, computed on the design model."""
+        """The path and its trim, computed on the design model (a MissionPath for
+        ``path.kind: mission``)."""
+        if self.path.kind == "mission":
+            return MissionPath(model or self.design_model(), self.path)
         return ReferencePath(model or self.design_model(), self.path)
 
     def controller_design(self, path=None, enforce=True):
