@@ -131,7 +131,8 @@ def test_stored_campaign_flights_are_their_offline_runs():
                 for name in METRICS:
                     value = metrics.get(name, math.nan)
                     if isinstance(value, float) and math.isnan(value):
-                        assert row[name] is None or math.isnan(row[name]), (k, name)
+                        # a table stored before a column existed has none: not computed
+                        assert row.get(name) is None or math.isnan(row[name]), (k, name)
                     elif name == "tracking_ok":
                         assert row[name] == value, (scenario, law, k)
                     else:

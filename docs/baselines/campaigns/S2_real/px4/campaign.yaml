@@ -42,7 +42,7 @@ campaign:
       - -0.5
       - 0.5
       relative: true
-version: 0.1.0+git.a43ebd8
+version: 0.1.0+git.ce2eeaa-dirty
 flights: 200
 series:
   step: 0.02

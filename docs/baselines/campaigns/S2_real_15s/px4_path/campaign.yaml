@@ -43,7 +43,7 @@ campaign:
       - -0.5
       - 0.5
       relative: true
-version: 0.1.0+git.cdde580
+version: 0.1.0+git.ce2eeaa-dirty
 flights: 200
 series:
   step: 0.02
