@@ -1,37 +1,37 @@
 name: S2_real
 best:
-  candidate: '00106'
+  candidate: '00101'
   generation: 9
-  member: 7
+  member: 2
   x:
-  - 0.6042434540066209
-  - 0.6875665092129023
-  - 0.43665805565104343
-  - 0.3578868852179852
-  - 0.35931902510118774
-  - 0.26774412846460144
-  - 0.5087060312881507
-  - 0.6660007205314162
-  - 0.37043176138795036
-  - 0.6655520669062752
-  - 0.321123911714775
-  - 0.2924546013971145
+  - 0.5158383055828496
+  - 0.5490215419074846
+  - 0.35254489350189094
+  - 0.3442601903451391
+  - 0.526288561679746
+  - 0.4449247665142046
+  - 0.5413239185776946
+  - 0.5950529913620025
+  - 0.39363983949652853
+  - 0.760073715388097
+  - 0.4906583107249255
+  - 0.2969977372806361
   values:
     design.Q0:
-    - 1.61617
-    - 2.3721
-    - 0.746992
-    - 0.519725
-    - 1.04633
-    - 0.686307
+    - 1.07566
+    - 1.25327
+    - 0.507096
+    - 0.488113
+    - 2.25739
+    - 1.55196
     design.R:
-    - 0.0520454
+    - 0.0604808
     - 1.0
-    filter.rho_x: 7.35338
-    filter.rho_z: 3.03349
-    filter.r: 8.41001
-    path.t_N: 4.60562
-    path.partition_exponent: 0.19609
+    filter.rho_x: 5.94541
+    filter.rho_z: 3.2519
+    filter.r: 10.7431
+    path.t_N: 5.45329
+    path.partition_exponent: 0.198152
 search:
   evaluations: 121
   generations: 11
@@ -40,38 +40,38 @@ search:
   budget:
     evaluations: 121
     wall_time: null
-  sigma: 0.09987126312368833
+  sigma: 0.06410738404778887
   spread:
-  - 0.09454581081408933
-  - 0.10665390121556546
-  - 0.08558514350627865
-  - 0.09297987958513441
-  - 0.09349632842430045
-  - 0.10067202090559547
-  - 0.10545265690443499
-  - 0.09625921048935997
-  - 0.10066725478508334
-  - 0.10458331522249464
-  - 0.10424282689993834
-  - 0.097635889244617
+  - 0.06391356883323011
+  - 0.06134574819455703
+  - 0.0553413422444321
+  - 0.05596847934749795
+  - 0.06770438121289848
+  - 0.06451930608274917
+  - 0.06193505576951507
+  - 0.06107040274688671
+  - 0.05756251615655257
+  - 0.06830198888550638
+  - 0.06204396933059132
+  - 0.05925472497093494
   mean:
-  - 0.4931530366363057
-  - 0.8002874272182527
-  - 0.42486918474558855
-  - 0.4935524971905585
-  - 0.32375828178692867
-  - 0.3198616181998041
-  - 0.37127636979926687
-  - 0.5912537260798436
-  - 0.20549294322556833
-  - 0.7549147421847722
-  - 0.4433797600122535
-  - 0.21279644791599464
-  where: in-process
+  - 0.49574517403448504
+  - 0.49774299258649946
+  - 0.3775345507484978
+  - 0.42330042322843825
+  - 0.5912143706953474
+  - 0.4701136124091135
+  - 0.5199885161738902
+  - 0.5950845440430272
+  - 0.42323182100143886
+  - 0.7734167253273951
+  - 0.4478520934132766
+  - 0.2632032272715505
+  where: LocalCluster of 2 workers
 wall_time:
-  search: 2818.5103810029977
-  sensitivity: 715.1805586120008
-  validation: 360.0869464509997
+  search: 1462.5142195669996
+  sensitivity: 128.02331370200045
+  validation: 14.747972738001408
 designs:
   paper:
     margins:
@@ -115,43 +115,43 @@ designs:
     refused: ''
   tuned:
     margins:
-    - -0.7708166269711267
-    - 0.013433854670082956
-    - 0.1449219410291397
-    - 0.20257214774216797
-    - 0.24198034116441802
-    - 0.27164514044476473
-    - 0.28911822799643966
-    - 0.28170191359860053
-    - 0.24177649589471217
-    - 0.27866311541886646
-    - 0.519725
+    - -0.5397923400690428
+    - 0.09271393175664577
+    - 0.2162986685471805
+    - 0.26796860206765516
+    - 0.30078911568058486
+    - 0.32639110673744404
+    - 0.34591514553874686
+    - 0.3538084147520509
+    - 0.32772136505765537
+    - 0.3086796057418618
+    - 0.488113
     closed_loop:
-    - - -17.014156397833062
+    - - -25.594361722725072
       - 0.0
-    - - -7.32488269702333
-      - -6.025772691254002
-    - - -7.32488269702333
-      - 6.025772691254002
-    - - -4.369585733711258
+    - - -6.374478337362188
+      - -4.19927589899311
+    - - -6.374478337362188
+      - 4.19927589899311
+    - - -2.883033361028092
       - 0.0
-    - - -1.0723504241466228
-      - 0.0
-    - - -0.8447607963383729
-      - 0.0
+    - - -0.9365469009649245
+      - -0.03946128791463525
+    - - -0.9365469009649245
+      - 0.03946128791463525
     filter:
-    - - -25.511681489430345
+    - - -34.935486890000035
+      - -6.106493784022013e-07
+    - - -34.935486890000035
+      - 6.106493784022013e-07
+    - - -5.945410209067863
       - 0.0
-    - - -25.51168098036967
+    - - -5.945409790932135
       - 0.0
-    - - -7.353380000000003
-      - -8.289803241470295e-08
-    - - -7.353380000000003
-      - 8.289803241470295e-08
-    - - -3.0334899999999982
-      - -2.82795917167313e-07
-    - - -3.0334899999999982
-      - 2.82795917167313e-07
+    - - -3.2519000000000013
+      - -4.7604284154763597e-07
+    - - -3.2519000000000013
+      - 4.7604284154763597e-07
     refused: ''
 scenario_file: S2_real_tuned.yaml
 tuned_scenario:
@@ -183,11 +183,11 @@ tuned_scenario:
     M: 50.0
     x_cp: 0.25
   path:
-    t_N: 4.60562
+    t_N: 5.45329
     V0: 1.0
     VN: 15.0
     N: 10
-    partition_exponent: 0.19609
+    partition_exponent: 0.198152
     trim: small_angle
     pitch_rate: paper
   design:
@@ -195,14 +195,14 @@ tuned_scenario:
     check_model: jacobian
     j: 10
     Q0:
-    - 1.61617
-    - 2.3721
-    - 0.746992
-    - 0.519725
-    - 1.04633
-    - 0.686307
+    - 1.07566
+    - 1.25327
+    - 0.507096
+    - 0.488113
+    - 2.25739
+    - 1.55196
     R:
-    - 0.0520454
+    - 0.0604808
     - 1.0
     aircraft:
       mass: 1.6
@@ -226,25 +226,29 @@ tuned_scenario:
         CM1: 0.0092
   filter:
     enabled: true
-    rho_x: 7.35338
-    rho_z: 3.03349
-    r: 8.41001
+    rho_x: 5.94541
+    rho_z: 3.2519
+    r: 10.7431
     gains: derived
     frame_switch: keep
   controller:
     law: lq
     airspeed_target: path
+    thrust_full: 31.4
     px4:
-      transition_start: 0.5
-      VT_F_TRANS_DUR: 3.5
+      preset: stock
+      setpoints: autopilot
+      transition_start: 0.0
+      VT_F_TRANS_DUR: 5.0
       VT_ARSP_TRANS: 10.0
       VT_TRANS_TIMEOUT: 15.0
-      FW_PSP_OFF: 3.0
+      VT_QC_T_ALT_LOSS: 20.0
+      FW_PSP_OFF: 0.0
       MPC_Z_P: 1.0
       MPC_Z_VEL_P_ACC: 4.0
       MPC_Z_VEL_I_ACC: 2.0
       MPC_Z_VEL_D_ACC: 0.0
-      MPC_Z_VEL_MAX_UP: 8.0
+      MPC_Z_VEL_MAX_UP: 3.0
       MPC_Z_VEL_MAX_DN: 1.5
       MPC_THR_MIN: 3.77
       MPC_THR_MAX: 31.4
@@ -254,7 +258,7 @@ tuned_scenario:
       MC_PITCHRATE_I: 1.2
       MC_PITCHRATE_D: 0.002
       MC_PR_INT_LIM: 0.5
-      FW_P_TC: 0.2
+      FW_P_TC: 0.4
       FW_P_RMAX_POS: 60.0
       FW_P_RMAX_NEG: 60.0
       FW_PR_P: 0.72
@@ -263,26 +267,45 @@ tuned_scenario:
       FW_PR_IMAX: 0.5
       FW_P_LIM_MAX: 30.0
       FW_P_LIM_MIN: -30.0
+      FW_AIRSPD_TRIM: 15.0
+      FW_AIRSPD_MIN: 10.0
+      FW_AIRSPD_MAX: 20.0
       FW_T_ALT_TC: 5.0
-      FW_T_HRATE_FF: 1.0
+      FW_T_HRATE_FF: 0.3
       FW_T_TAS_TC: 5.0
-      FW_T_CLMB_MAX: 8.0
+      FW_T_CLMB_MAX: 5.0
       FW_T_SINK_MAX: 5.0
-      FW_T_SPDWEIGHT: 0.0
-      FW_T_THR_DAMPING: 0.5
-      FW_T_THR_INTEG: 0.1
-      FW_T_PTCH_DAMP: 1.0
+      FW_T_SINK_MIN: 2.0
+      FW_T_CLMB_R_SP: 3.0
+      FW_T_SINK_R_SP: 2.0
+      FW_T_VERT_ACC: 7.0
+      FW_T_SPDWEIGHT: 1.0
+      FW_T_THR_DAMPING: 0.05
+      FW_T_THR_INTEG: 0.02
+      FW_T_PTCH_DAMP: 0.1
       FW_T_I_GAIN_PIT: 0.1
+      FW_T_STE_R_TC: 0.4
+      FW_T_SEB_R_FF: 1.0
+      FW_T_SPD_STD: 0.2
+      FW_T_SPD_DEV_STD: 0.2
+      FW_T_SPD_PRC_STD: 0.2
       FW_THR_TRIM: 1.18
       FW_THR_MIN: 0.0
       FW_THR_MAX: 31.4
+      FW_THR_SLEW_MAX: 0.0
     ardupilot:
-      transition_start: 1.5
-      Q_TAILSIT_RAT_FW: 50.0
+      preset: stock
+      setpoints: autopilot
+      transition_start: 0.0
+      Q_TAILSIT_RAT_FW: 0.0
       Q_TAILSIT_ANGLE: 45.0
+      Q_TRANSITION_MS: 5000.0
+      Q_A_ANGLE_BOOST: true
+      Q_A_INPUT_TC: 0.2
+      Q_A_ACCEL_P_MAX: 1100.0
       Q_P_POSZ_P: 1.0
       Q_P_VELZ_P: 5.0
-      Q_WP_SPEED_UP: 6.0
+      Q_WP_SPEED_UP: 2.5
       Q_WP_SPEED_DN: 1.5
       thrust_min: 0.0
       thrust_max: 31.4
@@ -293,7 +316,7 @@ tuned_scenario:
       Q_A_RAT_PIT_I: 1.2
       Q_A_RAT_PIT_D: 0.002
       Q_A_RAT_PIT_IMAX: 0.5
-      PTCH2SRV_TCONST: 0.4
+      PTCH2SRV_TCONST: 0.5
       PTCH2SRV_RMAX_UP: 0.0
       PTCH2SRV_RMAX_DN: 0.0
       PTCH_RATE_P: 0.72
@@ -301,25 +324,35 @@ tuned_scenario:
       PTCH_RATE_D: 0.0
       PTCH_RATE_FF: 0.0
       PTCH_RATE_IMAX: 0.5
+      AIRSPEED_CRUISE: 15.0
+      AIRSPEED_MIN: 9.0
+      AIRSPEED_MAX: 22.0
       TECS_TIME_CONST: 5.0
       TECS_THR_DAMP: 0.5
       TECS_INTEG_GAIN: 0.3
-      TECS_PTCH_DAMP: 1.0
-      TECS_SPDWEIGHT: 0.0
-      TECS_CLMB_MAX: 8.0
+      TECS_PTCH_DAMP: 0.3
+      TECS_SPDWEIGHT: 1.0
+      TECS_CLMB_MAX: 5.0
+      TECS_SINK_MIN: 2.0
       TECS_SINK_MAX: 5.0
-      TECS_PITCH_MAX: 45.0
-      TECS_PITCH_MIN: -25.0
-      PTCH_TRIM_DEG: 3.0
+      TECS_VERT_ACC: 7.0
+      TECS_SPD_OMEGA: 2.0
+      TECS_HDEM_TCONST: 3.0
+      TECS_PITCH_MAX: 15.0
+      TECS_PITCH_MIN: 0.0
+      PTCH_LIM_MAX_DEG: 20.0
+      PTCH_LIM_MIN_DEG: -25.0
+      PTCH_TRIM_DEG: 0.0
       TRIM_THROTTLE: 1.18
       THR_MIN: 0.0
       THR_MAX: 31.4
+      THR_SLEWRATE: 100.0
   disturbance:
     type: paper
     amplitude:
     - 1.5
     - 0.5
-    t_N: 4.60562
+    t_N: 5.45329
     start: 0.0
     frequency: 1.0
     phase: 0.0

@@ -36,7 +36,7 @@ tuning:
       - 0.5
       relative: true
   training:
-    flights: 200
+    flights: 1000
     seed: 21
   validation:
     flights: 1000
@@ -198,17 +198,21 @@ base:
   controller:
     law: lq
     airspeed_target: path
+    thrust_full: 31.4
     px4:
-      transition_start: 0.5
-      VT_F_TRANS_DUR: 3.5
+      preset: stock
+      setpoints: autopilot
+      transition_start: 0.0
+      VT_F_TRANS_DUR: 5.0
       VT_ARSP_TRANS: 10.0
       VT_TRANS_TIMEOUT: 15.0
-      FW_PSP_OFF: 3.0
+      VT_QC_T_ALT_LOSS: 20.0
+      FW_PSP_OFF: 0.0
       MPC_Z_P: 1.0
       MPC_Z_VEL_P_ACC: 4.0
       MPC_Z_VEL_I_ACC: 2.0
       MPC_Z_VEL_D_ACC: 0.0
-      MPC_Z_VEL_MAX_UP: 8.0
+      MPC_Z_VEL_MAX_UP: 3.0
       MPC_Z_VEL_MAX_DN: 1.5
       MPC_THR_MIN: 3.77
       MPC_THR_MAX: 31.4
@@ -218,7 +222,7 @@ base:
       MC_PITCHRATE_I: 1.2
       MC_PITCHRATE_D: 0.002
       MC_PR_INT_LIM: 0.5
-      FW_P_TC: 0.2
+      FW_P_TC: 0.4
       FW_P_RMAX_POS: 60.0
       FW_P_RMAX_NEG: 60.0
       FW_PR_P: 0.72
@@ -227,26 +231,45 @@ base:
       FW_PR_IMAX: 0.5
       FW_P_LIM_MAX: 30.0
       FW_P_LIM_MIN: -30.0
+      FW_AIRSPD_TRIM: 15.0
+      FW_AIRSPD_MIN: 10.0
+      FW_AIRSPD_MAX: 20.0
       FW_T_ALT_TC: 5.0
-      FW_T_HRATE_FF: 1.0
+      FW_T_HRATE_FF: 0.3
       FW_T_TAS_TC: 5.0
-      FW_T_CLMB_MAX: 8.0
+      FW_T_CLMB_MAX: 5.0
       FW_T_SINK_MAX: 5.0
-      FW_T_SPDWEIGHT: 0.0
-      FW_T_THR_DAMPING: 0.5
-      FW_T_THR_INTEG: 0.1
-      FW_T_PTCH_DAMP: 1.0
+      FW_T_SINK_MIN: 2.0
+      FW_T_CLMB_R_SP: 3.0
+      FW_T_SINK_R_SP: 2.0
+      FW_T_VERT_ACC: 7.0
+      FW_T_SPDWEIGHT: 1.0
+      FW_T_THR_DAMPING: 0.05
+      FW_T_THR_INTEG: 0.02
+      FW_T_PTCH_DAMP: 0.1
       FW_T_I_GAIN_PIT: 0.1
+      FW_T_STE_R_TC: 0.4
+      FW_T_SEB_R_FF: 1.0
+      FW_T_SPD_STD: 0.2
+      FW_T_SPD_DEV_STD: 0.2
+      FW_T_SPD_PRC_STD: 0.2
       FW_THR_TRIM: 1.18
       FW_THR_MIN: 0.0
       FW_THR_MAX: 31.4
+      FW_THR_SLEW_MAX: 0.0
     ardupilot:
-      transition_start: 1.5
-      Q_TAILSIT_RAT_FW: 50.0
+      preset: stock
+      setpoints: autopilot
+      transition_start: 0.0
+      Q_TAILSIT_RAT_FW: 0.0
       Q_TAILSIT_ANGLE: 45.0
+      Q_TRANSITION_MS: 5000.0
+      Q_A_ANGLE_BOOST: true
+      Q_A_INPUT_TC: 0.2
+      Q_A_ACCEL_P_MAX: 1100.0
       Q_P_POSZ_P: 1.0
       Q_P_VELZ_P: 5.0
-      Q_WP_SPEED_UP: 6.0
+      Q_WP_SPEED_UP: 2.5
       Q_WP_SPEED_DN: 1.5
       thrust_min: 0.0
       thrust_max: 31.4
@@ -257,7 +280,7 @@ base:
       Q_A_RAT_PIT_I: 1.2
       Q_A_RAT_PIT_D: 0.002
       Q_A_RAT_PIT_IMAX: 0.5
-      PTCH2SRV_TCONST: 0.4
+      PTCH2SRV_TCONST: 0.5
       PTCH2SRV_RMAX_UP: 0.0
       PTCH2SRV_RMAX_DN: 0.0
       PTCH_RATE_P: 0.72
@@ -265,19 +288,29 @@ base:
       PTCH_RATE_D: 0.0
       PTCH_RATE_FF: 0.0
       PTCH_RATE_IMAX: 0.5
+      AIRSPEED_CRUISE: 15.0
+      AIRSPEED_MIN: 9.0
+      AIRSPEED_MAX: 22.0
       TECS_TIME_CONST: 5.0
       TECS_THR_DAMP: 0.5
       TECS_INTEG_GAIN: 0.3
-      TECS_PTCH_DAMP: 1.0
-      TECS_SPDWEIGHT: 0.0
-      TECS_CLMB_MAX: 8.0
+      TECS_PTCH_DAMP: 0.3
+      TECS_SPDWEIGHT: 1.0
+      TECS_CLMB_MAX: 5.0
+      TECS_SINK_MIN: 2.0
       TECS_SINK_MAX: 5.0
-      TECS_PITCH_MAX: 45.0
-      TECS_PITCH_MIN: -25.0
-      PTCH_TRIM_DEG: 3.0
+      TECS_VERT_ACC: 7.0
+      TECS_SPD_OMEGA: 2.0
+      TECS_HDEM_TCONST: 3.0
+      TECS_PITCH_MAX: 15.0
+      TECS_PITCH_MIN: 0.0
+      PTCH_LIM_MAX_DEG: 20.0
+      PTCH_LIM_MIN_DEG: -25.0
+      PTCH_TRIM_DEG: 0.0
       TRIM_THROTTLE: 1.18
       THR_MIN: 0.0
       THR_MAX: 31.4
+      THR_SLEWRATE: 100.0
   disturbance:
     type: paper
     amplitude:
@@ -351,7 +384,4 @@ base:
     altitude_tolerance: 0.5
     sink_rate_tolerance: 0.5
 versions:
-- 0.1.0+git.6955e94
-- 0.1.0+git.2b31617
-- 0.1.0+git.378d60c
-- 0.1.0+git.f525e95-dirty
+- 0.1.0+git.98b4f67
