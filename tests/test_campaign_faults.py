@@ -24,8 +24,12 @@ BIN = Path(sys.executable).parent
 # 40 flights of 1 s in 20 chunks of 2: long enough to be interrupted between chunks.
 SMALL = {"name": "small", "base": "S2", "overrides": {"simulation.duration": 1.0},
          "flights": 40, "seed": 5, "chunk": 2,
+         # path.t_N drawn per flight: each flight designs its own path and gain (a few
+         # tenths of a second), so that work is left when a test kills a worker after
+         # the first chunk (the compiled flights alone would all be done by then)
          "vary": {"aircraft.mass": {"uniform": [-0.1, 0.1], "relative": True},
-                  "disturbance.amplitude": {"uniform": [-0.5, 0.5], "relative": True}}}
+                  "disturbance.amplitude": {"uniform": [-0.5, 0.5], "relative": True},
+                  "path.t_N": {"uniform": [-0.05, 0.05], "relative": True}}}
 CHUNKS = 20
 TIMEOUT = "3"           # --dask-timeout [s] of these tests
 HANG = 240.0            # [s] a command that has not ended by then hangs

@@ -205,19 +205,23 @@ def _run_dask(text, todo, store, workers, address, timeout, tally):
 def _quiet_dask():
     """Dask's own log records (a lost connection, a dying worker: tracebacks) below
     CRITICAL are dropped meanwhile: the driver says what happened in one line."""
+    import gc
     import logging
 
     import distributed  # noqa: F401  (configures its loggers)
 
     loggers = [logging.getLogger(name) for name in list(logging.root.manager.loggerDict)
                if name == "distributed" or name.startswith("distributed.")]
-    loggers.append(logging.getLogger("distributed"))
+    # asyncio's too: a result abandoned at its timeout (a chunk whose worker died) leaves
+    # a task of Dask's whose exception nobody retrieves, reported when it is collected.
+    loggers += [logging.getLogger("distributed"), logging.getLogger("asyncio")]
     levels = [logger.level for logger in loggers]
     for logger in loggers:
         logger.setLevel(logging.CRITICAL)
     try:
         yield
     finally:
+        gc.collect()                     # those tasks, while their report is dropped
         for logger, level in zip(loggers, levels):
             logger.setLevel(level)
 
@@ -308,7 +312,7 @@ def _check_workers(client, where, timeout):
 def _submit(client, text, todo, store, where, timeout, tally):
     """Submit the chunks ``todo`` a window at a time and store each as it completes;
     CampaignError on a fault (module docstring)."""
-    from distributed import KilledWorker, wait
+    from distributed import wait
     from distributed.client import FuturesCancelledError
 
     tag = hashlib.sha256(text.encode()).hexdigest()[:12]
@@ -329,22 +333,24 @@ def _submit(client, text, todo, store, where, timeout, tally):
         except FuturesCancelledError:
             raise CampaignError(f"lost {where} (the chunks in flight were cancelled); "
                                 f"{tally.resume()}") from None
+        stored = False
         for future in finished:
-            start, stop = pending.pop(future)
+            start, stop = pending[future]
             if future.status == "error":
-                exc = future.exception()
-                if isinstance(exc, KilledWorker):
-                    deaths = exc.allowed_failures + 1
-                    raise CampaignError(
-                        f"the Dask workers flying flights {start}..{stop - 1} died "
-                        f"{deaths} time{'s' if deaths > 1 else ''} (KilledWorker; the last "
-                        f"was {exc.last_worker.address}); {tally.resume()}") from None
-                raise CampaignError(f"flights {start}..{stop - 1} failed on a Dask worker: "
-                                    f"{type(exc).__name__}: {_line(exc)}; "
-                                    f"{tally.resume()}") from None
-            store((start, stop), future.result())
+                raise _chunk_failure(future.exception(), start, stop, tally) from None
+            try:
+                # A chunk done on a worker that died before its result was fetched is
+                # computed again: its result waits for a worker, as the pending ones do.
+                result = future.result(timeout=_POLL)
+            except TimeoutError:
+                continue
+            except Exception as exc:                   # its second run failed
+                raise _chunk_failure(exc, start, stop, tally) from None
+            del pending[future]
+            store((start, stop), result)
             future.release()
-        if finished:
+            stored = True
+        if stored:
             continue
         if _threads(client, where, tally):
             lonely = None
@@ -353,6 +359,19 @@ def _submit(client, text, todo, store, where, timeout, tally):
         elif time.monotonic() - lonely > timeout:
             raise CampaignError(f"no Dask workers left on {where} for {timeout:g} s "
                                 f"(--dask-timeout); {tally.resume()} (with workers)")
+
+
+def _chunk_failure(exc, start, stop, tally):
+    """The CampaignError of the chunk ``start``..``stop`` whose task raised ``exc``."""
+    from distributed import KilledWorker
+    if isinstance(exc, KilledWorker):
+        deaths = exc.allowed_failures + 1
+        return CampaignError(
+            f"the Dask workers flying flights {start}..{stop - 1} died "
+            f"{deaths} time{'s' if deaths > 1 else ''} (KilledWorker; the last "
+            f"was {exc.last_worker.address}); {tally.resume()}")
+    return CampaignError(f"flights {start}..{stop - 1} failed on a Dask worker: "
+                         f"{type(exc).__name__}: {_line(exc)}; {tally.resume()}")
 
 
 def _threads(client, where, tally):
