@@ -263,8 +263,10 @@ def test_doc_flights_and_campaign_are_current(tmp_path):
     from swqa_core.campaign.spec import load_campaign
     from swqa_core.reports import back_transition as report
     run_campaign(load_campaign(report.CAMPAIGN), tmp_path / "c", progress=False)
-    blocks = {"bt_flights": report.flight_rows(),
-              "bt_campaign": report.campaign_rows(tmp_path / "c")}
+    report.fly_baseline_campaigns(tmp_path / "b")
+    blocks = {"bt_flights": report.flight_rows(), "bt_baselines": report.baseline_rows(),
+              "bt_campaign": report.campaign_rows(tmp_path / "c"),
+              "bt_baseline_campaign": report.baseline_campaign_rows(tmp_path / "b")}
     assert _stale(blocks) == [], ("stale: run python -m swqa_core.reports.back_transition "
                                   "--update-doc docs/back-transition.md")
 

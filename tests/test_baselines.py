@@ -365,16 +365,29 @@ def test_phase_machine_edges_and_the_back_transition_hook(path):
     for kind in (Px4FrontTransition, ArduPilotTailsitterTransition):
         assert issubclass(kind, PhasedLaw)
 
-    class Back(Px4FrontTransition):
-        def back_transition_commanded(self, t):
-            return t >= 0.01
+    assert not px4().back_transition_commanded(1e6)             # a take-off: never
+    level = hover_state(climb=0.0, pitch=3 * DEG, speed_x=15.0)
+    for kind in (Px4FrontTransition, ArduPilotTailsitterTransition):
+        config = Px4Config() if kind is Px4FrontTransition else ArduPilotConfig()
+        law = kind(config, AIRCRAFT, DT, FULL, 15.1, back_transition_start=0.01)
+        assert law.phase == "fixed_wing"
+        law.step(0.0, level, path.sample(0.0))
+        assert law.phase == "fixed_wing"
+        law.step(0.01, level, path.sample(0.01))
+        assert law.phase == "back_transition" and law.event == "back-transition command"
 
-    law = Back(Px4Config(), AIRCRAFT, DT, FULL, 15.1)
-    law.step(0.0, hover_state(), path.sample(0.0))                  # transition
-    law.enter("fixed_wing", 0.0, "test")
+    class Bare(PhasedLaw):
+        def reset_loops(self):
+            pass
+
+        def update_phase(self, t, measured_state, ref):
+            pass
+
+    bare = Bare()
+    bare.reset()
+    bare.phase = "back_transition"
     with pytest.raises(NotImplementedError, match="back-transition"):
-        law.step(0.01, hover_state(pitch=10 * DEG, speed_x=15.0), path.sample(0.01))
-    assert law.phase == "back_transition"
+        bare.step(0.0, level, path.sample(0.0))
 
 
 # -- presets, keys and the factory -----------------------------------------------------

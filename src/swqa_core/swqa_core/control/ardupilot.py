@@ -32,6 +32,32 @@ fixed_wing (TRANSITION_DONE)
     (``set_FW_roll_pitch``, tailsitter.cpp:933-949); + PTCH_TRIM_DEG, rate = error /
     PTCH2SRV_TCONST, the fixed-wing rate loop. Thrust: the slewed TECS throttle.
 
+On a back-transition path (``back_transition_start`` not None) the law starts in
+fixed_wing, the aircraft trimmed in level flight, and from the command on (a Q mode
+selected) flies back_transition (TRANSITION_ANGLE_WAIT_VTOL), then hover:
+
+back_transition (TRANSITION_ANGLE_WAIT_VTOL, tailsitter.cpp:869-897)
+    The fixed-wing attitude controller raises the nose: nav_pitch = initial + RAT_VT dt,
+    within +-85 deg (``set_FW_roll_pitch``, tailsitter.cpp:920-931), the initial pitch
+    the fixed-wing pitch demand of the last fixed-wing step (tailsitter.cpp:933-936; the
+    trimmed pitch when the flight starts with the command), + PTCH_TRIM_DEG, rate = error
+    / PTCH2SRV_TCONST, the fixed-wing rate loop. Q_TAILSIT_RAT_VT defaults to 50 deg/s
+    (tailsitter.cpp:130-135) and, unlike RAT_FW, is never derived (Tailsitter::setup,
+    tailsitter.cpp:211-214, derives RAT_FW only). Throttle: Q_TAILSIT_THR_VT = -1 (its
+    default, tailsitter.cpp:137-142) means the hover throttle, or the cruise throttle
+    when larger (tailsitter.cpp:297-312), without angle boost. VTOL flight (the
+    transition ``done``) when |pitch| > the VTOL transition angle, Q_TAILSIT_ANG_VT = 0
+    by default and so Q_TAILSIT_ANGLE (tailsitter.cpp:42-47, 618-624), or after the
+    timeout (angle - initial pitch) / RAT_VT x 1.5 s (``transition_vtol_complete``,
+    tailsitter.cpp:539-571).
+hover (the Q mode, after the back-transition)
+    The VTOL loops of the take-off's hover, the altitude where the back-transition ended
+    held; the attitude target starts at the attitude of the switch (the VTOL controller
+    was relaxed while the fixed-wing flew, quadplane.cpp:1026-1031,
+    AC_AttitudeControl.cpp:189-197), and the pitch command may not rise towards the
+    vertical faster than RAT_VT from the pitch at the switch (``set_VTOL_roll_pitch_limit``,
+    tailsitter.cpp:965-997; the starting point, tailsitter.cpp:891-895).
+
 ``controller.ardupilot.setpoints: path`` (preset ``path``) replaces the setpoints by the
 reference path's: altitude -Z-bar(t) with its climb rate and vertical acceleration fed
 forward in the hover, and the path's altitude and climb rate as TECS's height demand (in
@@ -54,13 +80,16 @@ from .loops import (DEG, HOVER_PITCH, BaselineDetails, PitchControl, PitchGains,
                     angle_boost, clamp, ordered_keys, slew)
 
 __all__ = ["ArduPilotConfig", "ArduPilotTailsitterTransition", "AP_MAX_TILT",
-           "AP_TIMEOUT_FACTOR", "PRESETS", "SETPOINTS"]
+           "AP_TIMEOUT_FACTOR", "AP_RAT_VT", "AP_ANG_VT", "PRESETS", "SETPOINTS"]
 
 PRESETS = ("stock", "path")
 SETPOINTS = ("autopilot", "path")
 AP_MAX_TILT = 85.0 * DEG        # [rad] nav_pitch_cd is constrained to +-8500 cdeg
 AP_TIMEOUT_FACTOR = 1.5         # transition_fw_complete: (angle + initial) / rate x 1500 ms
 AP_SPEED_RATE_TC = 0.1          # [s] low-pass of the measured airspeed rate (control.loops.SpeedRate)
+AP_RAT_VT = 50.0                # [deg/s] Q_TAILSIT_RAT_VT default (tailsitter.cpp:135), never derived
+AP_ANG_VT = 0.0                 # [deg] Q_TAILSIT_ANG_VT default; 0: Q_TAILSIT_ANGLE (tailsitter.cpp:47, 618-624)
+AP_THR_VT = -1.0                # [%] Q_TAILSIT_THR_VT default; -1: the hover throttle (tailsitter.cpp:142)
 
 
 def _p(default, unit, doc, path=None, **limits):
@@ -261,10 +290,16 @@ class ArduPilotTailsitterTransition(PhasedLaw):
     final_altitude : float, m; the path's altitude at t_N, the fixed-wing target.
     airspeed_target : ``path`` or ``final`` (path setpoints only).
     final_speed : float, m/s; VN of the path.
+    back_transition_start : float, s, or None; a back-transition path: the law starts in
+        fixed_wing and the back-transition is commanded from this time on. None: the
+        take-off.
+    back_transition_rate : float, deg/s; Q_TAILSIT_RAT_VT (ArduPilot default 50).
+    back_transition_angle : float, deg; Q_TAILSIT_ANG_VT (0: Q_TAILSIT_ANGLE).
     """
 
     def __init__(self, config, aircraft, control_period, thrust_full=31.4, final_altitude=0.0,
-                 airspeed_target="path", final_speed=15.0):
+                 airspeed_target="path", final_speed=15.0, back_transition_start=None,
+                 back_transition_rate=AP_RAT_VT, back_transition_angle=AP_ANG_VT):
         if airspeed_target not in AIRSPEED_TARGETS:
             raise ValueError(f"airspeed_target {airspeed_target!r}: one of {AIRSPEED_TARGETS}")
         self.config = config
@@ -283,6 +318,13 @@ class ArduPilotTailsitterTransition(PhasedLaw):
         self.tecs = ApTecs(config.tecs_params(self.thrust_full), dt)
         self.speed_rate = SpeedRate(AP_SPEED_RATE_TC, dt)
         self.tilt_rate = config.transition_rate() * DEG        # [rad/s]
+        self.back_transition_start = back_transition_start
+        self.back_rate = float(back_transition_rate) * DEG      # [rad/s] RAT_VT
+        # [deg] get_transition_angle_vtol (tailsitter.cpp:618-624)
+        self.back_angle = (config.Q_TAILSIT_ANGLE if back_transition_angle == 0.0
+                           else float(back_transition_angle))
+        if back_transition_start is not None:
+            self.initial_phase = "fixed_wing"
         self.reset()
 
     def reset_loops(self):
@@ -296,6 +338,9 @@ class ArduPilotTailsitterTransition(PhasedLaw):
         self.initial_tilt = 0.0        # [rad] attitude target's pitch from vertical at the start
         self.fw_throttle = None        # [-] the fixed-wing throttle output (slewed)
         self.fw_limit_pitch = None     # [rad] Theta at the switch; None: limiter off
+        self.fw_nav_pitch = None       # [rad] the last fixed-wing pitch demand (nav_pitch)
+        self.back_initial_pitch = 0.0  # [rad] nav_pitch at the back-transition's start
+        self.vtol_limit_pitch = None   # [rad] Theta at the switch to VTOL; None: limiter off
 
     # -- phase logic ------------------------------------------------------------------
     def transition_pitch_command(self, elapsed):
@@ -320,6 +365,44 @@ class ArduPilotTailsitterTransition(PhasedLaw):
             return "transition timeout"
         return ""
 
+    def back_transition_pitch_command(self, elapsed):
+        """nav_pitch [rad] ``elapsed`` [s] into the back-transition: initial + RAT_VT
+        elapsed, within +-85 deg (tailsitter.cpp:928-930)."""
+        return clamp(self.back_initial_pitch + self.back_rate * elapsed, -AP_MAX_TILT,
+                     AP_MAX_TILT)
+
+    def back_transition_timeout(self):
+        """[s]: (angle - initial pitch) / RAT_VT x 1.5 (tailsitter.cpp:567)."""
+        return AP_TIMEOUT_FACTOR * (self.back_angle - self.back_initial_pitch / DEG) / (
+            self.back_rate / DEG)
+
+    def back_transition_complete(self, pitch, elapsed):
+        """'' while raising the nose, else why VTOL flight starts (tailsitter.cpp:554-571):
+        |pitch| past the VTOL transition angle, or the timeout."""
+        if abs(pitch) > self.back_angle * DEG:
+            return "Q_TAILSIT_ANGLE reached"
+        if elapsed > self.back_transition_timeout():
+            return "transition timeout"
+        return ""
+
+    def vtol_pitch_command(self, elapsed):
+        """Theta_cmd [rad] of the VTOL hover ``elapsed`` [s] after the switch: the vertical,
+        but not nearer to it than RAT_VT elapsed from the pitch at the switch while that
+        limit has not passed the vertical (``set_VTOL_roll_pitch_limit``,
+        tailsitter.cpp:965-997; in its VTOL frame, pitch 0 is the vertical)."""
+        if self.vtol_limit_pitch is None:
+            return HOVER_PITCH
+        initial = self.vtol_limit_pitch - HOVER_PITCH
+        change = self.back_rate * elapsed
+        if change > abs(initial):
+            self.vtol_limit_pitch = None
+            return HOVER_PITCH
+        limit = initial + change if initial < 0.0 else initial - change
+        if (initial < 0.0 and 0.0 > limit) or (initial >= 0.0 and 0.0 < limit):
+            return HOVER_PITCH + limit
+        self.vtol_limit_pitch = None
+        return HOVER_PITCH
+
     def fixed_wing_pitch_limit(self, pitch_sp, elapsed):
         """The pitch demand [rad] after the post-transition limiter: at least Theta_switch -
         RAT_FW elapsed while that limit is above 0 and above the demand."""
@@ -335,7 +418,8 @@ class ArduPilotTailsitterTransition(PhasedLaw):
         pitch = measured_state[4]
         if self.hold_altitude is None:
             self.hold_altitude = -measured_state[1]
-        if self.phase == "hover" and t >= self.transition_start:
+        if (self.phase == "hover" and self.back_transition_start is None
+                and t >= self.transition_start):
             self.enter("transition", t, "transition command")
             self.initial_tilt = clamp(HOVER_PITCH - self.attitude.target, -AP_MAX_TILT,
                                       AP_MAX_TILT)
@@ -346,6 +430,18 @@ class ArduPilotTailsitterTransition(PhasedLaw):
                 self.fw_limit_pitch = clamp(pitch, -AP_MAX_TILT, AP_MAX_TILT)
         elif self.phase == "fixed_wing" and self.back_transition_commanded(t):
             self.enter("back_transition", t, "back-transition command")
+            # tailsitter.cpp:933-936: nav_pitch of the last fixed-wing step; a flight that
+            # starts with the command starts trimmed, its demand the pitch it flies
+            start = pitch if self.fw_nav_pitch is None else self.fw_nav_pitch
+            self.back_initial_pitch = clamp(start, -AP_MAX_TILT, AP_MAX_TILT)
+        if self.phase == "back_transition":
+            reason = self.back_transition_complete(pitch, t - self.phase_start)
+            if reason:
+                self.enter("hover", t, reason)
+                self.hold_altitude = -measured_state[1]
+                self.vtol_limit_pitch = pitch
+                self.attitude.reset(pitch)
+                self.vertical.reset()
 
     # -- the phases -------------------------------------------------------------------
     def _vtol_thrust(self, thrust_in, pitch):
@@ -390,13 +486,25 @@ class ArduPilotTailsitterTransition(PhasedLaw):
         thrust_in, unlimited, climb_sp = self.vertical.step(*setpoints, -z, -z_dot)
         self.throttle_in = thrust_in
         thrust, boosted = self._vtol_thrust(thrust_in, pitch)
-        moment, rate_sp = self.attitude.step(HOVER_PITCH, pitch, rate)
+        command = self.vtol_pitch_command(elapsed)
+        moment, rate_sp = self.attitude.step(command, pitch, rate)
         hover = self.hover_thrust
         parts = (("hover", hover, 0.0), ("vertical", unlimited - hover, 0.0),
                  ("boost", boosted - thrust_in, 0.0),
                  ("limit", thrust - boosted + thrust_in - unlimited, 0.0), ("pitch", 0.0, moment))
-        return self._command(thrust, moment, parts, HOVER_PITCH, rate_sp, climb_sp,
+        return self._command(thrust, moment, parts, command, rate_sp, climb_sp,
                              measured_state, elapsed)
+
+    def fly_back_transition(self, t, measured_state, ref, elapsed):
+        pitch, rate = measured_state[4], measured_state[5]
+        nav_pitch = self.back_transition_pitch_command(elapsed)
+        pitch_sp = nav_pitch + self.config.PTCH_TRIM_DEG * DEG
+        moment, rate_sp = self.fw_pitch.step(pitch_sp, pitch, rate)
+        # Q_TAILSIT_THR_VT < 0: max(hover throttle, cruise throttle) (tailsitter.cpp:299-312)
+        thrust = max(self.hover_thrust, self.config.TRIM_THROTTLE)
+        parts = (("transition_throttle", thrust, 0.0), ("pitch", 0.0, moment))
+        return self._command(thrust, moment, parts, pitch_sp, rate_sp, math.nan, measured_state,
+                             elapsed)
 
     def fly_transition(self, t, measured_state, ref, elapsed):
         pitch, rate = measured_state[4], measured_state[5]
@@ -416,6 +524,7 @@ class ArduPilotTailsitterTransition(PhasedLaw):
         pitch, rate = measured_state[4], measured_state[5]
         throttle, unlimited, pitch_dem, climb_sp = self._tecs(measured_state, ref, vtol=False)
         nav_pitch = self.fixed_wing_pitch_limit(pitch_dem, elapsed)
+        self.fw_nav_pitch = nav_pitch
         pitch_sp = nav_pitch + c.PTCH_TRIM_DEG * DEG
         moment, rate_sp = self.fw_pitch.step(pitch_sp, pitch, rate)
         full = self.thrust_full

@@ -17,9 +17,9 @@ from dataclasses import dataclass
 __all__ = ["Command", "Controller", "PhasedLaw", "airspeed", "PHASES", "BASELINE_EDGES"]
 
 # Phases a law reports: ``track`` (the paper's law), ``open_loop`` (trim only); the
-# baselines fly ``hover`` -> ``transition`` -> ``fixed_wing``, or ``abort`` (back to hover);
-# ``back_transition`` (level flight back to hover) is declared for the baselines' phase
-# machine, and no law enters it yet.
+# baselines fly ``hover`` -> ``transition`` -> ``fixed_wing``, or ``abort`` (back to hover),
+# on a take-off, and ``fixed_wing`` -> ``back_transition`` -> ``hover`` on a back-transition
+# path (level flight back to hover).
 PHASES = ("track", "open_loop", "hover", "transition", "fixed_wing", "back_transition",
           "abort")
 
@@ -86,12 +86,15 @@ class PhasedLaw(Controller):
     ref, elapsed)`` of the phase it is in, with ``elapsed`` [s] since the phase began.
     A subclass implements ``reset_loops`` (its loops and their state), ``update_phase``
     and a ``fly_`` method per phase it reaches. ``back_transition_commanded(t)`` is the
-    hook of the back-transition (level flight to hover): False here, so no law reaches
-    ``back_transition`` (and ``fly_back_transition`` is not written yet).
+    hook of the back-transition (level flight to hover): true from
+    ``back_transition_start`` [s] on; None (the take-off) never. A law built for a
+    back-transition starts in ``fixed_wing`` (``initial_phase``), the aircraft trimmed in
+    level flight, and implements ``fly_back_transition``.
     """
 
     edges = BASELINE_EDGES
     initial_phase = "hover"
+    back_transition_start = None
 
     def reset(self):
         """The initial phase, no event, every loop reset."""
@@ -112,8 +115,9 @@ class PhasedLaw(Controller):
         self.phase, self.phase_start, self.event = phase, float(t), event
 
     def back_transition_commanded(self, t):
-        """True once a back-transition to hover is commanded (no law commands one yet)."""
-        return False
+        """True once a back-transition to hover is commanded: from
+        ``back_transition_start`` on (never when it is None)."""
+        return self.back_transition_start is not None and t >= self.back_transition_start
 
     def update_phase(self, t, measured_state, ref):
         raise NotImplementedError

@@ -40,6 +40,33 @@ fixed_wing (FW_MODE)
 abort (quad-chute)
     Back to hover: Theta_sp = 90 deg, the altitude where it happened held, MC loops.
 
+On a back-transition path (``back_transition_start`` not None) the law starts in
+fixed_wing, the aircraft trimmed in level flight, and from the command on flies
+back_transition (TRANSITION_BACK), then hover:
+
+back_transition (TRANSITION_BACK; read at commit 24441a6)
+    Attitude: the setpoint starts at the last fixed-wing pitch setpoint, or at 0 pitch
+    when there is none from the last 1 s (tailsitter.cpp:171-193; a flight that starts
+    with the command has none), and rotates nose up at pi/2 / VT_B_TRANS_DUR while the
+    tilt from the vertical of the previous setpoint exceeds 0.01 rad
+    (tailsitter.cpp:225-233); VT_B_TRANS_DUR's default is 10 s
+    (vtol_att_control_params.c:92), so 9 deg/s. Thrust and moment: the multicopter's
+    (tailsitter.cpp:236 and ``fill_actuator_outputs``, tailsitter.cpp:290-312: in every
+    mode but FW_MODE the motors take the MC thrust and torque; no blend), the vertical loop fed by the same
+    FlightTaskTransition as the front transition: no position setpoint, the climb rate
+    of the measured state (the fixed-wing flight left no MC setpoint) decaying to 0 with
+    tau = 2 s (FlightTaskTransition.cpp:73-122). Complete (tailsitter.cpp:88-101) when
+    the pitch in the hover frame is at least PITCH_THRESHOLD_AUTO_TRANSITION_TO_MC =
+    -0.26 rad (tailsitter.h:55; Theta >= 75.1 deg) or the back-transition has lasted
+    longer than VT_B_TRANS_DUR.
+hover (MC_MODE, after the back-transition)
+    The multicopter holds the altitude where the back-transition ended, climb-rate
+    feed-forward 0, Theta_sp = 90 deg (the position-hold setpoint).
+Not read by the tail-sitter, so not here: VT_B_DEC_MSS (2 m/s^2,
+vtol_att_control_params.c:123; vtol_type.cpp:163-174, the back-transition pitch of the
+other VTOL types) and VT_B_TRANS_RAMP (3 s, standard_params.c:92; standard.cpp:247-248).
+Not modelled on the back-transition: the quad-chute, the horizontal loops.
+
 ``controller.px4.setpoints: path`` (preset ``path``) replaces the setpoints by the
 reference path's: altitude -Z-bar(t) with its climb rate and vertical acceleration fed
 forward in the multicopter phases, the path's altitude and climb rate as TECS's reference
@@ -60,6 +87,7 @@ from .loops import (DEG, HOVER_PITCH, AlphaFilter, BaselineDetails, PitchControl
                     RateGains, VerticalControl, VerticalGains, clamp, ordered_keys)
 
 __all__ = ["Px4Config", "Px4FrontTransition", "PX4_FW_PITCH", "PX4_THROTTLE_BLEND_DURATION",
+           "PX4_B_TRANS_DUR", "PX4_MC_PITCH",
            "PX4_TRANSITION_CLIMB_TC", "PRESETS", "SETPOINTS"]
 
 PRESETS = ("stock", "path")
@@ -71,6 +99,10 @@ PX4_THROTTLE_BLEND_DURATION = 1.0          # [s] THROTTLE_BLENDING_DUR_S (vtol_t
 PX4_TRANSITION_CLIMB_TC = 2.0              # [s] _vel_z_filter_time_const (FlightTaskTransition.hpp:64)
 PX4_QC_ALT_LOSS_WINDOW = 5.0               # [s] after the switch (vtol_type.cpp:301)
 PX4_AIRSPEED_RAMP = 2.0                    # [m/s^2] after the switch (FixedwingPositionControl.cpp:2553)
+PX4_B_TRANS_DUR = 10.0                     # [s] VT_B_TRANS_DUR default (vtol_att_control_params.c:92)
+# PITCH_THRESHOLD_AUTO_TRANSITION_TO_MC = -0.26 rad (-15 deg) in the hover frame (tailsitter.h:55)
+PX4_MC_PITCH = HOVER_PITCH - 0.26          # [rad] Theta at which the back-transition completes
+PX4_B_TRANS_TILT_STOP = 0.01               # [rad] the setpoint rotates while its tilt exceeds this (tailsitter.cpp:230)
 
 
 def _p(default, unit, doc, path=None, **limits):
@@ -254,10 +286,15 @@ class Px4FrontTransition(PhasedLaw):
     final_altitude : float, m; the path's altitude at t_N, the fixed-wing target.
     airspeed_target : ``path`` or ``final`` (path setpoints only).
     final_speed : float, m/s; VN of the path.
+    back_transition_start : float, s, or None; a back-transition path: the law starts in
+        fixed_wing and the back-transition is commanded from this time on. None: the
+        take-off.
+    back_transition_duration : float, s; VT_B_TRANS_DUR (PX4 default 10).
     """
 
     def __init__(self, config, aircraft, control_period, thrust_full=31.4, final_altitude=0.0,
-                 airspeed_target="path", final_speed=15.0):
+                 airspeed_target="path", final_speed=15.0, back_transition_start=None,
+                 back_transition_duration=PX4_B_TRANS_DUR):
         if airspeed_target not in AIRSPEED_TARGETS:
             raise ValueError(f"airspeed_target {airspeed_target!r}: one of {AIRSPEED_TARGETS}")
         self.config = config
@@ -275,6 +312,12 @@ class Px4FrontTransition(PhasedLaw):
         self.tecs = Px4Tecs(config.tecs_params(self.thrust_full), dt)
         self.climb_filter = AlphaFilter(PX4_TRANSITION_CLIMB_TC)
         self.tilt_rate = HOVER_PITCH / max(config.VT_F_TRANS_DUR, 0.1)    # [rad/s]
+        self.back_transition_start = back_transition_start
+        self.back_transition_duration = float(back_transition_duration)
+        # [rad/s] pi/2 / max(VT_B_TRANS_DUR, 0.1 s) (tailsitter.cpp:228)
+        self.back_tilt_rate = HOVER_PITCH / max(self.back_transition_duration, 0.1)
+        if back_transition_start is not None:
+            self.initial_phase = "fixed_wing"
         self.reset()
 
     def reset_loops(self):
@@ -288,6 +331,9 @@ class Px4FrontTransition(PhasedLaw):
         self.transition_altitude = 0.0 # [m] altitude at the transition's start
         self.blend_from = 0.0          # [N] multicopter thrust at the switch
         self.airspeed_ramp = None      # [m/s] post-transition airspeed setpoint; None: done
+        self.fw_pitch_sp = None        # [rad] the last fixed-wing pitch setpoint
+        self.back_start_pitch = 0.0    # [rad] back-transition setpoint at its start
+        self.back_pitch_sp = 0.0       # [rad] back-transition setpoint of the previous step
 
     # -- phase logic ------------------------------------------------------------------
     def transition_pitch_setpoint(self, elapsed):
@@ -296,6 +342,23 @@ class Px4FrontTransition(PhasedLaw):
         if self.transition_tilt < HOVER_PITCH - self.config.FW_PSP_OFF * DEG:
             self.transition_tilt = self.tilt_rate * elapsed
         return HOVER_PITCH - self.transition_tilt
+
+    def back_transition_pitch_setpoint(self, elapsed):
+        """Theta_sp [rad] ``elapsed`` [s] into the back-transition: the start setpoint
+        rotated nose up at pi/2 / VT_B_TRANS_DUR while the previous setpoint's tilt from
+        the vertical exceeds 0.01 rad (tailsitter.cpp:225-233)."""
+        if abs(HOVER_PITCH - self.back_pitch_sp) > PX4_B_TRANS_TILT_STOP:
+            self.back_pitch_sp = self.back_start_pitch + self.back_tilt_rate * elapsed
+        return self.back_pitch_sp
+
+    def back_transition_complete(self, pitch, elapsed):
+        """'' while flying it, else why MC_MODE starts (tailsitter.cpp:88-101): pitch >=
+        -0.26 rad in the hover frame, or longer than VT_B_TRANS_DUR."""
+        if pitch - HOVER_PITCH >= -0.26:
+            return "pitch reached PITCH_THRESHOLD_AUTO_TRANSITION_TO_MC"
+        if elapsed > self.back_transition_duration:
+            return "VT_B_TRANS_DUR elapsed"
+        return ""
 
     def transition_complete(self, pitch, speed):
         """PX4's completion test: pitch <= -1.05 rad in the hover frame and airspeed >=
@@ -317,7 +380,10 @@ class Px4FrontTransition(PhasedLaw):
         speed = airspeed(measured_state)
         if self.hold_altitude is None:
             self.hold_altitude = altitude
-        if self.phase == "hover" and t >= self.transition_start:
+            if self.back_transition_start is not None:
+                self.transition_altitude = altitude
+        if (self.phase == "hover" and self.back_transition_start is None
+                and t >= self.transition_start):
             self.enter("transition", t, "transition command")
             self.climb_filter.reset(climb if self.last_climb_ff is None else self.last_climb_ff)
             self.transition_altitude, self.transition_tilt = altitude, 0.0
@@ -337,6 +403,16 @@ class Px4FrontTransition(PhasedLaw):
                 self._quad_chute(t, altitude, "VT_QC_T_ALT_LOSS")
             elif self.back_transition_commanded(t):
                 self.enter("back_transition", t, "back-transition command")
+                # tailsitter.cpp:171-193: from the fixed-wing setpoint, else 0 pitch
+                start = 0.0 if self.fw_pitch_sp is None else self.fw_pitch_sp
+                self.back_start_pitch = self.back_pitch_sp = start
+                self.climb_filter.reset(climb if self.last_climb_ff is None
+                                        else self.last_climb_ff)
+        if self.phase == "back_transition":
+            reason = self.back_transition_complete(pitch, t - self.phase_start)
+            if reason:
+                self.enter("hover", t, reason)
+                self.hold_altitude = altitude
 
     def _quad_chute(self, t, altitude, reason):
         self.enter("abort", t, reason)
@@ -380,6 +456,15 @@ class Px4FrontTransition(PhasedLaw):
         return self._multicopter(measured_state, elapsed, pitch_sp, setpoints,
                                  math.cos(self.config.FW_PSP_OFF * DEG))
 
+    def fly_back_transition(self, t, measured_state, ref, elapsed):
+        pitch_sp = self.back_transition_pitch_setpoint(elapsed)
+        if self.path_setpoints:
+            setpoints = self._path(ref)
+        else:
+            setpoints = (None, self.climb_filter.update(0.0, self.control_period), None)
+        return self._multicopter(measured_state, elapsed, pitch_sp, setpoints,
+                                 math.cos(self.config.FW_PSP_OFF * DEG))
+
     def fly_abort(self, t, measured_state, ref, elapsed):
         return self._multicopter(measured_state, elapsed, HOVER_PITCH,
                                  (self.hold_altitude, 0.0, 0.0))
@@ -403,6 +488,7 @@ class Px4FrontTransition(PhasedLaw):
         throttle, unlimited, tecs_pitch, climb_sp = self.tecs.step(
             altitude, climb, speed, self.final_altitude, speed_sp, reference, speed_rate_ff)
         pitch_sp = tecs_pitch + c.FW_PSP_OFF * DEG
+        self.fw_pitch_sp = pitch_sp
         moment, rate_sp = self.fw_pitch.step(pitch_sp, pitch, rate)
         full = self.thrust_full
         tecs = throttle * full

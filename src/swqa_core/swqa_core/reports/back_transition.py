@@ -9,8 +9,10 @@ Blocks: ``bt_ends`` (B1's path at its two ends beside the take-off's S1 at its e
 (the (IV.4) margins of B1, as the paper's Table I), ``bt_level_table`` (the same of the
 level deceleration ``LEVEL``), ``bt_family`` (other path angles, durations and hover
 speeds: refused, or their partition's exponent and margins), ``bt_flights`` (B1, B2,
-B2_real offline, two variants, and the whole flight M1) and ``bt_campaign`` (the 200 flights of
-B2_real_turbulence_noise).
+B2_real offline, two variants, and the whole flight M1), ``bt_baselines`` (B1, B2 and
+B2_real flown by the stock autopilot baselines px4 and ardupilot, offline) and
+``bt_campaign`` (the 200 flights of B2_real_turbulence_noise), ``bt_baseline_campaign``
+(the same 200 flights flown by each stock baseline).
 
 The exponent e of the partition is chosen as the paper's 475/1918 satisfies (IV.4): the
 largest e, to three decimals, with lambda_k* > 0 for every checked k (``exponent_root``
@@ -19,6 +21,7 @@ below the take-off's e* = 0.2490 on the check model).
 """
 
 import argparse
+import dataclasses
 import math
 import sys
 import tempfile
@@ -29,6 +32,7 @@ import numpy as np
 from ..analysis.docblocks import markdown_table, print_blocks, update_blocks
 from ..analysis.metrics import scenario_metrics
 from ..analysis.outcome import OUTCOMES
+from ..control.factory import make_controller, variant_values
 from ..campaign.parallel import run_campaign
 from ..campaign.report import rate_text, summary
 from ..campaign.spec import load_campaign
@@ -41,7 +45,9 @@ from ..sim.simulate import simulate
 
 __all__ = ["SCENARIO", "FLIGHTS", "FAMILY", "CAMPAIGN", "exponent_root", "margins_of",
            "ends_rows", "partition_rows", "table1_rows", "family_rows", "flight_rows",
-           "campaign_rows", "blocks", "main"]
+           "baseline_rows", "campaign_rows", "baseline_campaign", "fly_baseline_campaigns",
+           "baseline_campaign_rows",
+           "blocks", "main"]
 
 SCENARIO = "B1"
 # The level deceleration nearest to hover that has a trim: Gamma_end = 0 down to 4 m/s
@@ -60,6 +66,9 @@ FAMILY = ((90.0, 10.0, 1.0), (60.0, 10.0, 1.0), (45.0, 10.0, 1.0), (30.0, 10.0, 
           (0.0, 10.0, 1.0), (90.0, 5.0, 1.0), (90.0, 8.0, 1.0),
           (0.0, 30.0, 1.0), (0.0, 30.0, 3.0), (0.0, 20.0, 4.0), (0.0, 30.0, 4.0))
 CAMPAIGN = "B2_real_turbulence_noise"
+# The scenarios and the baselines (stock) of ``bt_baselines``.
+BASELINE_SCENARIOS = ("B1", "B2", "B2_real")
+BASELINE_LAWS = ("px4", "ardupilot")
 
 
 def margins_of(scenario):
@@ -216,6 +225,33 @@ def flight_rows():
                            "altitude change [m]"], rows)
 
 
+def baseline_rows():
+    """B1, B2 and B2_real flown offline by each stock baseline: the outcome, when the law
+    reached its hover phase and why, the time to hover (the ``hover`` criterion), the
+    altitude lost and changed, the final speed over the ground."""
+    rows = []
+    for name in BASELINE_SCENARIOS:
+        for law in BASELINE_LAWS:
+            sc = load_scenario(name, variant_values(law))
+            res = simulate(sc, law=make_controller(sc))
+            m = scenario_metrics(res.record, sc)
+            phases = [c.phase for c in res.outputs]
+            if "hover" in phases:
+                k = phases.index("hover")
+                switch = f"{res.record.t[k]:.3f} ({res.outputs[k].details.event})"
+            else:
+                switch = "never"
+            hover = m["time_to_hover"]
+            rows.append([name, law, m["outcome"] + (f" ({', '.join(m['criteria'])})"
+                                                    if m["criteria"] else ""),
+                         switch, f"{hover:.2f}" if math.isfinite(hover) else "never",
+                         f"{m['altitude_lost']:.2f}", f"{m['altitude_change']:.2f}",
+                         f"{m['final_speed']:.3f}"])
+    return markdown_table(["scenario", "law", "outcome", "hover phase from [s] (why)",
+                           "time to hover [s]", "altitude lost [m]", "altitude change [m]",
+                           "final V [m/s]"], rows)
+
+
 def campaign_rows(directory):
     """The rates of the campaign flown into ``directory``, Wilson 95 % intervals."""
     s = summary(directory)
@@ -227,14 +263,47 @@ def campaign_rows(directory):
         "", f"Broken criteria (a flight may break several): {reasons}."]
 
 
+def baseline_campaign(law):
+    """CAMPAIGN flown by ``law`` (a stock baseline): the same draws (its seed and vary),
+    the law's values added to its overrides."""
+    spec = load_campaign(CAMPAIGN)
+    return dataclasses.replace(spec, name=f"{spec.name}_{law}",
+                               overrides={**spec.overrides, **variant_values(law)})
+
+
+def baseline_campaign_rows(root):
+    """The rates of CAMPAIGN flown by each stock baseline into ``root``/<law>, Wilson 95 %
+    intervals."""
+    root = Path(root)
+    rows, reasons = [], []
+    for law in BASELINE_LAWS:
+        s = summary(root / law)
+        rows.append([law, s["flown"], *(rate_text(s["rates"][c]) for c in OUTCOMES)])
+        reasons.append(f"{law}: " + ", ".join(
+            f"{k} {v}" for k, v in sorted(s["reasons"].items(), key=lambda kv: (-kv[1], kv[0]))))
+    return markdown_table([f"{CAMPAIGN} flown by", "flown", *OUTCOMES], rows) + [
+        "", "Broken criteria (a flight may break several): " + "; ".join(reasons) + "."]
+
+
+def fly_baseline_campaigns(root):
+    """Fly CAMPAIGN by each stock baseline into ``root``/<law>."""
+    for law in BASELINE_LAWS:
+        run_campaign(baseline_campaign(law), Path(root) / law, progress=False)
+
+
 def blocks(campaign_directory):
     """{block name: lines} of docs/back-transition.md; the campaign is flown into
-    ``campaign_directory``."""
-    run_campaign(load_campaign(CAMPAIGN), Path(campaign_directory), progress=False)
+    ``campaign_directory``, the baselines' beside it."""
+    campaign_directory = Path(campaign_directory)
+    run_campaign(load_campaign(CAMPAIGN), campaign_directory, progress=False)
+    baselines = campaign_directory.parent / (campaign_directory.name + "_baselines")
+    fly_baseline_campaigns(baselines)
     return {"bt_ends": ends_rows(), "bt_partition": partition_rows(),
             "bt_table1": table1_rows(), "bt_level_table": table1_rows(LEVEL),
             "bt_family": family_rows(),
-            "bt_flights": flight_rows(), "bt_campaign": campaign_rows(campaign_directory)}
+            "bt_flights": flight_rows(), "bt_baselines": baseline_rows(),
+            "bt_campaign": campaign_rows(campaign_directory),
+            "bt_baseline_campaign": baseline_campaign_rows(baselines)}
 
 
 def main(argv=None):
