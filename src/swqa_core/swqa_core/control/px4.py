@@ -448,16 +448,16 @@ class Px4FrontTransition(PhasedLaw):
         return self._multicopter(measured_state, elapsed, HOVER_PITCH, setpoints)
 
     def fly_transition(self, t, measured_state, ref, elapsed):
-        pitch_sp = self.transition_pitch_setpoint(elapsed)
-        if self.path_setpoints:
-            setpoints = self._path(ref)
-        else:
-            setpoints = (None, self.climb_filter.update(0.0, self.control_period), None)
-        return self._multicopter(measured_state, elapsed, pitch_sp, setpoints,
-                                 math.cos(self.config.FW_PSP_OFF * DEG))
+        return self._tilting(measured_state, ref, elapsed,
+                             self.transition_pitch_setpoint(elapsed))
 
     def fly_back_transition(self, t, measured_state, ref, elapsed):
-        pitch_sp = self.back_transition_pitch_setpoint(elapsed)
+        return self._tilting(measured_state, ref, elapsed,
+                             self.back_transition_pitch_setpoint(elapsed))
+
+    def _tilting(self, measured_state, ref, elapsed, pitch_sp):
+        """The multicopter at the transition's pitch setpoint, either way: the path's
+        vertical setpoints, or the climb-rate setpoint decaying to 0."""
         if self.path_setpoints:
             setpoints = self._path(ref)
         else:
