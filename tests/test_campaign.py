@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 import yaml
 
+from process_helpers import survivors
 from swqa_core.analysis.docblocks import stale_blocks
 from swqa_core.analysis.metrics import scenario_metrics
 from swqa_core.campaign.engine import METRICS
@@ -439,18 +440,6 @@ def small(tmp_path_factory):
     return path, _rows(out.table())
 
 
-def _survivors(token):
-    """PIDs of live processes whose environment carries ``token``."""
-    found = []
-    for environ in Path("/proc").glob("[0-9]*/environ"):
-        try:
-            if token.encode() in environ.read_bytes():
-                found.append(int(environ.parent.name))
-        except OSError:
-            continue
-    return found
-
-
 def test_local_cluster_of_two_gives_the_in_process_table(small, tmp_path):
     path, whole = small
     token = f"SWQA_TEST_{uuid.uuid4().hex}"
@@ -462,9 +451,9 @@ def test_local_cluster_of_two_gives_the_in_process_table(small, tmp_path):
     assert "LocalCluster of 2 workers" in out
     assert _rows(CampaignDirectory(tmp_path / "dask").table()) == whole
     deadline = time.monotonic() + 10.0      # processes that just exited may linger briefly
-    while _survivors(token) and time.monotonic() < deadline:
+    while survivors(token) and time.monotonic() < deadline:
         time.sleep(0.1)
-    assert _survivors(token) == [], "a Dask process outlived swqa-campaign"
+    assert survivors(token) == [], "a Dask process outlived swqa-campaign"
 
 
 def test_a_killed_campaign_resumes_from_its_finished_chunks(small, tmp_path):

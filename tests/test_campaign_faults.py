@@ -18,6 +18,7 @@ from pathlib import Path
 import pytest
 import yaml
 
+from process_helpers import survivors
 from swqa_core.campaign.results import CampaignDirectory
 
 BIN = Path(sys.executable).parent
@@ -281,16 +282,6 @@ def test_no_workers_left_fails_after_the_timeout_and_a_rerun_resumes(spec_file, 
 
 
 # -- Ctrl-C ----------------------------------------------------------------------------
-def _survivors(token):
-    """PIDs of live processes whose environment carries ``token``."""
-    found = []
-    for environ in Path("/proc").glob("[0-9]*/environ"):
-        try:
-            if token.encode() in environ.read_bytes():
-                found.append(int(environ.parent.name))
-        except OSError:
-            continue
-    return found
 
 
 @pytest.mark.parametrize("how", [(), ("--workers", "2")], ids=["in-process", "LocalCluster"])
@@ -313,7 +304,7 @@ def test_ctrl_c_stops_with_the_count_and_a_rerun_resumes(spec_file, tmp_path, wh
     assert _one_line(err) == (f"swqa-campaign: stopped after {done} of {CHUNKS} chunks; run "
                               f"the same command again to resume")
     assert 2 <= done < CHUNKS
-    _until(lambda: not _survivors(token), 30, "the end of every process of the campaign")
+    _until(lambda: not survivors(token), 30, "the end of every process of the campaign")
     again = campaign(spec_file, out, *how)
     _, err = again.communicate(timeout=HANG)
     assert again.returncode == 0, err
