@@ -205,5 +205,9 @@ def test_a_full_disk_is_reported_and_the_bag_keeps_what_was_written(graph, probe
     assert "No space left on device" in report["error"]
     states = report["topics"][topics.PLANT_STATE]
     assert 0 < states["written"] < states["received"] == 1001
+    # at most one write failed (none when a flush met the full disk first): its chunk
+    # may have partly reached the disk
+    assert sum(t["failed"] for t in report["topics"].values()) <= 1
     contents = read_bag(bag)          # the file as it was when the disk filled: recovered
-    assert contents.recovered and 0 < contents.count(topics.PLANT_STATE) <= states["written"]
+    assert contents.recovered and \
+        0 < contents.count(topics.PLANT_STATE) <= states["written"] + states["failed"]

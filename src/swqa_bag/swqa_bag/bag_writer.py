@@ -138,11 +138,18 @@ class BagWriter:
                               "hash": digest, "count": 0}
 
     def write(self, topic, data, log_time_ns, publish_time_ns=None, sequence=0):
+        """Append one message. ``count`` counts the writes that returned; a write that
+        raises OSError (a full disk) is counted in ``failed``: its chunk may have partly
+        reached the disk, so a recovered file can hold that message too."""
         entry = self.topics[topic]
-        self._writer.add_message(channel_id=entry["channel"], log_time=log_time_ns,
-                                 data=data, publish_time=publish_time_ns or log_time_ns,
-                                 sequence=sequence)
-        self._stream.flush()
+        try:
+            self._writer.add_message(channel_id=entry["channel"], log_time=log_time_ns,
+                                     data=data, publish_time=publish_time_ns or log_time_ns,
+                                     sequence=sequence)
+            self._stream.flush()
+        except OSError:
+            entry["failed"] = entry.get("failed", 0) + 1
+            raise
         entry["count"] += 1
         if self.first_ns is None or log_time_ns < self.first_ns:
             self.first_ns = log_time_ns

@@ -19,6 +19,7 @@ SIGINT or SIGTERM: it keeps taking the messages received before the signal (each
 topic's queue is drained until a message received after the signal shows up on it, or
 none has come for ``drain_idle`` seconds; at most ``drain_max``), writes them, closes the
 MCAP file and writes metadata.yaml, then writes a report (per topic: received, written,
+failed (the write a full disk interrupted: its chunk may have partly reached the disk),
 lost sequence numbers; topics that never appeared; whether every node announced the same
 scenario; the error, when the bag could not be written) to the file its ``report``
 parameter names, and exits 0; 1 when the bag could not be written (a full disk: what was
@@ -218,9 +219,11 @@ class RecorderNode(SwqaNode, LoopNode):
                    for t in self.readers)
 
     def report(self):
-        written = {t: e["count"] for t, e in self.writer.topics.items()}
+        entries = self.writer.topics
         return {"bag": str(self.writer.bag_dir),
-                "topics": {t: {"received": self.received[t], "written": written.get(t, 0)}
+                "topics": {t: {"received": self.received[t],
+                               "written": entries.get(t, {}).get("count", 0),
+                               "failed": entries.get(t, {}).get("failed", 0)}
                            for t in self.topic_names},
                 "lost": {t: n for t, n in self.lost.items() if n},
                 "missing": [t for t in self.topic_names if t not in self.readers],
