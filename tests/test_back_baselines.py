@@ -172,6 +172,26 @@ def test_b1_ends_in_hover_returning_to_the_altitude_of_the_switch(label):
     assert metrics["outcome"] in OUTCOMES and metrics["outcome"] != "fell"
 
 
+@pytest.mark.parametrize("label", ["px4", "ardupilot"])
+def test_m1_takes_off_cruises_and_is_commanded_back_at_the_mission_switch(label):
+    """The whole flight: hover -> transition -> fixed_wing (the take-off), the
+    back-transition commanded at the first step at or after t_S = t_N + cruise_time, then
+    hover held to the end (no second front transition); the outcome computed."""
+    sc = load_scenario("M1", variant_values(label))
+    law = make_controller(sc)
+    switch = sc.path.t_N + sc.path.cruise_time
+    assert law.back_transition_start == switch and law.phase == "hover" and law.takes_off
+    res = simulate(sc, law=law)
+    phases = [c.phase for c in res.outputs]
+    runs = [p for k, p in enumerate(phases) if k == 0 or p != phases[k - 1]]
+    assert runs == ["transition", "fixed_wing", "back_transition", "hover"]
+    k = phases.index("back_transition")
+    assert res.record.t[k - 1] < switch <= res.record.t[k]
+    assert res.outputs[k].details.event == "back-transition command"
+    metrics = scenario_metrics(res.record, sc)
+    assert metrics["outcome"] in OUTCOMES and metrics["outcome"] != "fell"
+
+
 def test_b1_px4_through_the_graph_equals_offline(tmp_path):
     out = tmp_path / "summary.json"
     env = dict(os.environ)

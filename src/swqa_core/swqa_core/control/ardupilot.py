@@ -32,7 +32,7 @@ fixed_wing (TRANSITION_DONE)
     (``set_FW_roll_pitch``, tailsitter.cpp:933-949); + PTCH_TRIM_DEG, rate = error /
     PTCH2SRV_TCONST, the fixed-wing rate loop. Thrust: the slewed TECS throttle.
 
-On a back-transition path (``back_transition_start`` not None) the law starts in
+On a back-transition path (``takes_off`` False) the law starts in
 fixed_wing, the aircraft trimmed in level flight, and from the command on (a Q mode
 selected) flies back_transition (TRANSITION_ANGLE_WAIT_VTOL), then hover:
 
@@ -290,16 +290,18 @@ class ArduPilotTailsitterTransition(PhasedLaw):
     final_altitude : float, m; the path's altitude at t_N, the fixed-wing target.
     airspeed_target : ``path`` or ``final`` (path setpoints only).
     final_speed : float, m/s; VN of the path.
-    back_transition_start : float, s, or None; a back-transition path: the law starts in
-        fixed_wing and the back-transition is commanded from this time on. None: the
-        take-off.
+    back_transition_start : float, s, or None; the back-transition is commanded from
+        this time on. None: the take-off, never.
+    takes_off : bool or None; the flight starts in hover and flies the transition (a
+        take-off, a whole flight), else in fixed_wing (a back-transition path). None:
+        ``back_transition_start is None``.
     back_transition_rate : float, deg/s; Q_TAILSIT_RAT_VT (ArduPilot default 50).
     back_transition_angle : float, deg; Q_TAILSIT_ANG_VT (0: Q_TAILSIT_ANGLE).
     """
 
     def __init__(self, config, aircraft, control_period, thrust_full=31.4, final_altitude=0.0,
                  airspeed_target="path", final_speed=15.0, back_transition_start=None,
-                 back_transition_rate=AP_RAT_VT, back_transition_angle=AP_ANG_VT):
+                 takes_off=None, back_transition_rate=AP_RAT_VT, back_transition_angle=AP_ANG_VT):
         if airspeed_target not in AIRSPEED_TARGETS:
             raise ValueError(f"airspeed_target {airspeed_target!r}: one of {AIRSPEED_TARGETS}")
         self.config = config
@@ -318,13 +320,11 @@ class ArduPilotTailsitterTransition(PhasedLaw):
         self.tecs = ApTecs(config.tecs_params(self.thrust_full), dt)
         self.speed_rate = SpeedRate(AP_SPEED_RATE_TC, dt)
         self.tilt_rate = config.transition_rate() * DEG        # [rad/s]
-        self.back_transition_start = back_transition_start
         self.back_rate = float(back_transition_rate) * DEG      # [rad/s] RAT_VT
         # [deg] get_transition_angle_vtol (tailsitter.cpp:618-624)
         self.back_angle = (config.Q_TAILSIT_ANGLE if back_transition_angle == 0.0
                            else float(back_transition_angle))
-        if back_transition_start is not None:
-            self.initial_phase = "fixed_wing"
+        self.set_commands(back_transition_start, takes_off)
         self.reset()
 
     def reset_loops(self):
@@ -418,8 +418,7 @@ class ArduPilotTailsitterTransition(PhasedLaw):
         pitch = measured_state[4]
         if self.hold_altitude is None:
             self.hold_altitude = -measured_state[1]
-        if (self.phase == "hover" and self.back_transition_start is None
-                and t >= self.transition_start):
+        if self.transition_commanded(t):
             self.enter("transition", t, "transition command")
             self.initial_tilt = clamp(HOVER_PITCH - self.attitude.target, -AP_MAX_TILT,
                                       AP_MAX_TILT)

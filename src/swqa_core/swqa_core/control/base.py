@@ -85,22 +85,37 @@ class PhasedLaw(Controller):
     conditions, which call ``enter``), then the method ``fly_<phase>(t, measured_state,
     ref, elapsed)`` of the phase it is in, with ``elapsed`` [s] since the phase began.
     A subclass implements ``reset_loops`` (its loops and their state), ``update_phase``
-    and a ``fly_`` method per phase it reaches. ``back_transition_commanded(t)`` is the
-    hook of the back-transition (level flight to hover): true from
-    ``back_transition_start`` [s] on; None (the take-off) never. A law built for a
-    back-transition starts in ``fixed_wing`` (``initial_phase``), the aircraft trimmed in
-    level flight, and implements ``fly_back_transition``.
+    and a ``fly_`` method per phase it reaches. ``transition_commanded(t)`` and
+    ``back_transition_commanded(t)`` are the two commands:
+
+    - a take-off (``takes_off``, ``back_transition_start`` None): hover, the transition
+      commanded from ``transition_start`` [s] on, never a back-transition;
+    - a back-transition path (``takes_off`` False): starts in ``fixed_wing``
+      (``initial_phase``), the aircraft trimmed in level flight, the back-transition
+      commanded from ``back_transition_start`` on;
+    - a whole flight (``takes_off`` and ``back_transition_start`` set): the take-off's
+      transition once, then the back-transition from ``back_transition_start`` on, and
+      the hover it ends in is held (no second transition).
     """
 
     edges = BASELINE_EDGES
     initial_phase = "hover"
     back_transition_start = None
+    takes_off = True
+    transition_start = 0.0
+
+    def set_commands(self, back_transition_start, takes_off):
+        """The flight's commands (the class docstring); call before ``reset``."""
+        self.back_transition_start = back_transition_start
+        self.takes_off = back_transition_start is None if takes_off is None else bool(takes_off)
+        self.initial_phase = "hover" if self.takes_off else "fixed_wing"
 
     def reset(self):
         """The initial phase, no event, every loop reset."""
         self.phase = self.initial_phase
         self.phase_start = 0.0      # [s] time the phase began
         self.event = ""             # why the last phase change happened
+        self.transition_flown = False
         self.reset_loops()
 
     def reset_loops(self):
@@ -113,6 +128,13 @@ class PhasedLaw(Controller):
             raise RuntimeError(f"{type(self).__name__}: no phase change {self.phase} -> "
                                f"{phase}; allowed: {', '.join(self.edges.get(self.phase, ())) or 'none'}")
         self.phase, self.phase_start, self.event = phase, float(t), event
+        self.transition_flown = self.transition_flown or phase == "transition"
+
+    def transition_commanded(self, t):
+        """True in the hover a take-off starts in, from ``transition_start`` on, until the
+        transition begins (the hover after a back-transition is held)."""
+        return (self.phase == "hover" and self.takes_off and not self.transition_flown
+                and t >= self.transition_start)
 
     def back_transition_commanded(self, t):
         """True once a back-transition to hover is commanded: from

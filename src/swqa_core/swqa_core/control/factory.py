@@ -98,7 +98,8 @@ def make_controller(scenario, control_period=None, design=None):
     The baselines are tuned for the aircraft the controller knows (``design.aircraft``:
     its weight is their hover thrust) and fly to the path's final altitude. On a
     ``back_transition`` path they start in fixed-wing flight and fly their back-transition
-    from t = 0 (the other paths: the take-off, as before).
+    from t = 0; on a ``mission`` they take off, cruise, and are commanded to hover at the
+    mission's switch t_S = t_N + cruise_time; on a take-off they never come back.
     """
     if control_period is None:
         control_period = 1.0 / scenario.simulation.control_rate
@@ -109,8 +110,8 @@ def make_controller(scenario, control_period=None, design=None):
         return TrimLaw(control_period)
     law = Px4FrontTransition if c.law == "px4" else ArduPilotTailsitterTransition
     config = c.px4 if c.law == "px4" else c.ardupilot
-    # a back-transition path: level flight at t = 0, the back-transition commanded from 0
-    back = 0.0 if scenario.path.kind == "back_transition" else None
+    path = scenario.path
+    back = {"back_transition": 0.0, "mission": path.t_N + path.cruise_time}.get(path.kind)
     return law(config, scenario.design.aircraft, control_period, c.thrust_full,
-               final_altitude(scenario), c.airspeed_target, scenario.path.VN,
-               back_transition_start=back)
+               final_altitude(scenario), c.airspeed_target, path.VN,
+               back_transition_start=back, takes_off=path.kind != "back_transition")

@@ -40,7 +40,7 @@ fixed_wing (FW_MODE)
 abort (quad-chute)
     Back to hover: Theta_sp = 90 deg, the altitude where it happened held, MC loops.
 
-On a back-transition path (``back_transition_start`` not None) the law starts in
+On a back-transition path (``takes_off`` False) the law starts in
 fixed_wing, the aircraft trimmed in level flight, and from the command on flies
 back_transition (TRANSITION_BACK), then hover:
 
@@ -286,15 +286,17 @@ class Px4FrontTransition(PhasedLaw):
     final_altitude : float, m; the path's altitude at t_N, the fixed-wing target.
     airspeed_target : ``path`` or ``final`` (path setpoints only).
     final_speed : float, m/s; VN of the path.
-    back_transition_start : float, s, or None; a back-transition path: the law starts in
-        fixed_wing and the back-transition is commanded from this time on. None: the
-        take-off.
+    back_transition_start : float, s, or None; the back-transition is commanded from
+        this time on. None: the take-off, never.
+    takes_off : bool or None; the flight starts in hover and flies the transition (a
+        take-off, a whole flight), else in fixed_wing (a back-transition path). None:
+        ``back_transition_start is None``.
     back_transition_duration : float, s; VT_B_TRANS_DUR (PX4 default 10).
     """
 
     def __init__(self, config, aircraft, control_period, thrust_full=31.4, final_altitude=0.0,
                  airspeed_target="path", final_speed=15.0, back_transition_start=None,
-                 back_transition_duration=PX4_B_TRANS_DUR):
+                 takes_off=None, back_transition_duration=PX4_B_TRANS_DUR):
         if airspeed_target not in AIRSPEED_TARGETS:
             raise ValueError(f"airspeed_target {airspeed_target!r}: one of {AIRSPEED_TARGETS}")
         self.config = config
@@ -312,12 +314,10 @@ class Px4FrontTransition(PhasedLaw):
         self.tecs = Px4Tecs(config.tecs_params(self.thrust_full), dt)
         self.climb_filter = AlphaFilter(PX4_TRANSITION_CLIMB_TC)
         self.tilt_rate = HOVER_PITCH / max(config.VT_F_TRANS_DUR, 0.1)    # [rad/s]
-        self.back_transition_start = back_transition_start
         self.back_transition_duration = float(back_transition_duration)
         # [rad/s] pi/2 / max(VT_B_TRANS_DUR, 0.1 s) (tailsitter.cpp:228)
         self.back_tilt_rate = HOVER_PITCH / max(self.back_transition_duration, 0.1)
-        if back_transition_start is not None:
-            self.initial_phase = "fixed_wing"
+        self.set_commands(back_transition_start, takes_off)
         self.reset()
 
     def reset_loops(self):
@@ -380,10 +380,9 @@ class Px4FrontTransition(PhasedLaw):
         speed = airspeed(measured_state)
         if self.hold_altitude is None:
             self.hold_altitude = altitude
-            if self.back_transition_start is not None:
+            if not self.takes_off:
                 self.transition_altitude = altitude
-        if (self.phase == "hover" and self.back_transition_start is None
-                and t >= self.transition_start):
+        if self.transition_commanded(t):
             self.enter("transition", t, "transition command")
             self.climb_filter.reset(climb if self.last_climb_ff is None else self.last_climb_ff)
             self.transition_altitude, self.transition_tilt = altitude, 0.0
