@@ -46,6 +46,8 @@ docs: reproduce
 	    --out bags/compare > /dev/null
 	@$(ENV) swqa-latency --update-doc docs/latency.md --figures docs/figures > /dev/null
 	@$(ENV) python -m swqa_core.reports.outcomes --update-doc docs/outcomes.md > /dev/null
+	@$(ENV) python -m swqa_core.reports.back_transition --update-doc docs/back-transition.md \
+	    --campaign-dir docs/back-transition/campaigns > /dev/null
 	@$(ENV) python -m swqa_core.tuning.examples --update-doc docs/tuning.md \
 	    --figures docs/figures > /dev/null
 

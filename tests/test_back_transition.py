@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from metric_checks import metric_differences
+from stored_flights import fly_again, row_differences, sample
 from swqa_core.analysis.metrics import scenario_metrics
 from swqa_core.design.beard_jones import designed_poles
 from swqa_core.design.controller_design import checked_intervals
@@ -258,17 +259,45 @@ def test_doc_path_partition_and_iv4_tables_are_current():
                                   "--update-doc docs/back-transition.md")
 
 
-def test_doc_flights_and_campaign_are_current(tmp_path):
-    from swqa_core.campaign.parallel import run_campaign
-    from swqa_core.campaign.spec import load_campaign
+def test_doc_flights_are_current():
     from swqa_core.reports import back_transition as report
-    run_campaign(load_campaign(report.CAMPAIGN), tmp_path / "c", progress=False)
-    report.fly_baseline_campaigns(tmp_path / "b")
-    blocks = {"bt_flights": report.flight_rows(), "bt_baselines": report.baseline_rows(),
-              "bt_campaign": report.campaign_rows(tmp_path / "c"),
-              "bt_baseline_campaign": report.baseline_campaign_rows(tmp_path / "b")}
+    blocks = {"bt_flights": report.flight_rows(), "bt_baselines": report.baseline_rows()}
     assert _stale(blocks) == [], ("stale: run python -m swqa_core.reports.back_transition "
                                   "--update-doc docs/back-transition.md")
+
+
+STORED = ROOT / "docs" / "back-transition" / "campaigns"
+
+
+def test_campaign_blocks_are_the_stored_tables():
+    """The campaigns stored in docs/back-transition/campaigns are those this code flies
+    (campaign.yaml, every flight there), and their blocks are what the tables give."""
+    from swqa_core.campaign.results import holds_finished
+    from swqa_core.reports import back_transition as report
+    for law, spec in report.campaign_specs().items():
+        assert holds_finished(STORED / law, spec), law
+    assert _stale(report.campaign_blocks(STORED)) == [], (
+        "stale: run make docs (python -m swqa_core.reports.back_transition "
+        "--campaign-dir docs/back-transition/campaigns --update-doc ...)")
+
+
+def test_stored_campaign_flights_are_their_offline_runs():
+    """Of each law's stored campaign, flight 0 and the first flight of the other kind
+    (failed or not), flown again alone offline: each metric to 1e-9, the outcome and the
+    criteria exactly."""
+    from swqa_core.campaign.results import CampaignDirectory
+    from swqa_core.reports import back_transition as report
+    designs, kinds = {}, []
+    for law in report.campaign_specs():
+        rows = CampaignDirectory(STORED / law).table().to_pylist()
+        assert len(rows) == 200
+        for row in sample(rows):
+            sc, metrics = fly_again(STORED / law, row["flight"], designs)
+            assert row["seed"] == sc.simulation.seed
+            assert sc.controller.law == law
+            assert row_differences(row, metrics) == [], (law, row["flight"])
+            kinds.append(row["outcome"] == "success")
+    assert True in kinds and False in kinds       # successes and failures were flown again
 
 
 def test_doc_family_is_current():

@@ -8,6 +8,7 @@ import subprocess
 from pathlib import Path
 
 from metric_checks import metric_differences
+from stored_flights import fly_again, row_differences, sample
 from swqa_core.analysis.comparison import blocks, compare, comparison_figure, sensitivity
 from swqa_core.analysis.outcome import JUDGING_HORIZON
 from swqa_core.analysis.docblocks import stale_blocks
@@ -96,50 +97,21 @@ def _stored_rows(scenario, law):
     return directory, CampaignDirectory(directory).table().to_pylist()
 
 
-def _sample(rows):
-    """Flight 0 and the first flight of the other kind (the first that did not succeed
-    after a successful flight 0, the first success after a failed one), if any."""
-    other = [r for r in rows if (r["outcome"] == "success") != (rows[0]["outcome"] == "success")]
-    return [rows[0]] + other[:1]
-
-
 def test_stored_campaign_flights_are_their_offline_runs():
     """A sample of the stored flights flown again alone, offline: of every law on every
     scenario the first flight and the first one of the other kind (failed or not; on
     S2_real each law has both), each metric to 1e-9 (relative to max(1, |value|)), the
     outcome and the criteria exactly."""
-    import math
     from swqa_core.reports.campaign_comparison import LAWS, SCENARIOS
-    from swqa_core.analysis.metrics import scenario_metrics
-    from swqa_core.campaign.engine import METRICS
-    from swqa_core.campaign.results import campaign_flight_scenario
     designs, checked = {}, []
     for scenario in SCENARIOS:
         for law in LAWS:
             directory, rows = _stored_rows(scenario, law)
-            for row in _sample(rows):
+            for row in sample(rows):
                 k = row["flight"]
-                sc = campaign_flight_scenario(directory, k)
+                sc, metrics = fly_again(directory, k, designs)
                 assert row["seed"] == sc.simulation.seed
-                key = (sc.design, sc.path, sc.filter, sc.controller.law)
-                if key not in designs:
-                    path = sc.reference_path()
-                    designs[key] = (path, sc.controller_design(path)
-                                    if sc.controller.law == "lq" else None)
-                path, design = designs[key]
-                metrics = scenario_metrics(simulate(sc, path=path, design=design).record, sc)
-                for name in METRICS:
-                    value = metrics.get(name, math.nan)
-                    if isinstance(value, float) and math.isnan(value):
-                        # a table stored before a column existed has none: not computed
-                        assert row.get(name) is None or math.isnan(row[name]), (k, name)
-                    elif name == "tracking_ok":
-                        assert row[name] == value, (scenario, law, k)
-                    else:
-                        error = abs(row[name] - value) / max(1.0, abs(value))
-                        assert error <= 1e-9, (scenario, law, k, name, row[name], value)
-                assert row["outcome"] == metrics["outcome"], (scenario, law, k)
-                assert row["criteria"] == ",".join(metrics["criteria"]), (scenario, law, k)
+                assert row_differences(row, metrics) == [], (scenario, law, k)
                 checked.append((scenario, law, k, row["outcome"]))
     assert sum(s == "S2_real" for s, *_ in checked) == 2 * len(LAWS)   # a failure of each
     print(f"{len(checked)} stored flights flown again: {checked}")

@@ -112,8 +112,10 @@ def rate(k, n):
 
 
 def _columns(directory):
-    """(spec, {column: array}, varied numeric columns, varied other columns, series,
-    {varied column: its Distribution kind})."""
+    """(spec, {column: array}, varied numeric columns, varied other columns, the
+    CampaignDirectory (its ``series()``: the figures' bands), {varied column: its
+    Distribution kind}). The numbers need only the table: a directory pruned to its
+    tables (chunks/*.parquet) has them all."""
     out = CampaignDirectory(directory)
     spec, base, _ = out.open()
     table = out.table().to_pydict()
@@ -121,7 +123,7 @@ def _columns(directory):
     kinds = {c: d.kind for d in spec.vary for c in d.columns(base.flat())}
     numeric = [c for c in kinds if np.issubdtype(np.asarray(table[c]).dtype, np.number)]
     other = [c for c in kinds if c not in numeric]
-    return spec, data, numeric, other, out.series(), kinds
+    return spec, data, numeric, other, out, kinds
 
 
 def _bins(values, kind):
@@ -362,7 +364,8 @@ def figures(directory, out, prefix, s=None):
     import matplotlib.pyplot as plt
 
     s = s or summary(directory)
-    spec, data, numeric, other, series, _ = _columns(directory)
+    spec, data, numeric, other, stored, _ = _columns(directory)
+    series = stored.series()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     outcome = data["outcome"]

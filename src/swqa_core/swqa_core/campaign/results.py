@@ -19,6 +19,10 @@ form), so a resumed run, a report and ``campaign_flight_scenario`` see the very 
 of the first run. A resumed run may chunk differently: the flights not yet on disk are
 cut into chunks of the new size (a flight's row does not depend on its chunk).
 
+A directory kept in the repository (a doc's stored campaigns) is pruned to campaign.yaml
+and the chunk tables (``prune_to_tables``): every number of the report is in them, the
+series (the figures' bands) are not.
+
 A directory of format 1 (campaign.yaml without ``format``, chunks named by their index
 NNNNN, flights [N chunk, (N + 1) chunk)) was written by the code that drew by the keys'
 positions in the file: it is read as it was flown (sampling, ``rule="position"``) but not
@@ -40,8 +44,8 @@ from .engine import METRICS, SERIES, SERIES_STEP
 from .sampling import plan_flights
 from .spec import campaign_from_mapping
 
-__all__ = ["CampaignDirectory", "campaign_flight_scenario", "chunk_table", "COLUMNS_FIRST",
-           "FORMAT"]
+__all__ = ["CampaignDirectory", "campaign_flight_scenario", "chunk_table", "holds_finished",
+           "prune_to_tables", "COLUMNS_FIRST", "FORMAT"]
 
 COLUMNS_FIRST = ("flight", "seed")
 FORMAT = 2                    # campaign.yaml's format: draws keyed by name, chunks by flights
@@ -280,3 +284,26 @@ def campaign_flight_scenario(result_dir, k):
         raise ParameterError(f"flight {k}: the campaign in {result_dir} has flights 0.."
                              f"{plan.total - 1}")
     return base.with_values(plan.overrides(k), source=f"campaign {result_dir}, flight {k}")
+
+
+def prune_to_tables(directory):
+    """Keep campaign.yaml and chunks/*.parquet of a finished result directory."""
+    directory = Path(directory)
+    for name in ("flights.parquet", "flights.csv"):
+        (directory / name).unlink(missing_ok=True)
+    for npz in (directory / "chunks").glob("*.npz"):
+        npz.unlink()
+
+
+def holds_finished(directory, spec):
+    """True when every flight of campaign ``spec`` is in ``directory``; False when it
+    holds none or a part; ParameterError when it holds another campaign (the stored one
+    is not to be taken for this one)."""
+    out = CampaignDirectory(directory)
+    if not (out.path / "campaign.yaml").is_file():
+        return False
+    stored, _, _ = out.open()
+    if stored.to_mapping() != spec.to_mapping():
+        raise ParameterError(f"{directory} holds another campaign than {spec.name}'s "
+                             f"(campaign.yaml differs): remove it to fly this one")
+    return sum(b - a for a, b in out.done()) == spec.total

@@ -2,17 +2,19 @@
 hover) under the paper's method.
 
     python -m swqa_core.reports.back_transition [--update-doc docs/back-transition.md]
-                                                [--keep DIR]
+                                                [--campaign-dir DIR]
 
 Blocks: ``bt_ends`` (B1's path at its two ends beside the take-off's S1 at its ends),
 ``bt_partition`` (the partition of B1 and how its exponent was chosen), ``bt_table1``
 (the (IV.4) margins of B1, as the paper's Table I), ``bt_level_table`` (the same of the
 level deceleration ``LEVEL``), ``bt_family`` (other path angles, durations and hover
 speeds: refused, or their partition's exponent and margins), ``bt_flights`` (B1, B2,
-B2_real offline, two variants, and the whole flight M1), ``bt_baselines`` (B1, B2 and
-B2_real flown by the stock autopilot baselines px4 and ardupilot, offline) and
+B2_real offline, two variants, and the whole flight M1), ``bt_baselines`` (B1, B2,
+B2_real and M1 flown by the stock autopilot baselines px4 and ardupilot, offline) and
 ``bt_campaign`` (the 200 flights of B2_real_turbulence_noise), ``bt_baseline_campaign``
-(the same 200 flights flown by each stock baseline).
+(the same 200 flights flown by each stock baseline). The campaigns' result directories
+are kept in docs/back-transition/campaigns/<law> (``make docs`` passes ``--campaign-dir``;
+a campaign found whole there is read, not flown again), pruned to their tables.
 
 The exponent e of the partition is chosen as the paper's 475/1918 satisfies (IV.4): the
 largest e, to three decimals, with lambda_k* > 0 for every checked k (``exponent_root``
@@ -23,6 +25,7 @@ below the take-off's e* = 0.2490 on the check model).
 import argparse
 import dataclasses
 import math
+import shutil
 import sys
 import tempfile
 from pathlib import Path
@@ -35,6 +38,7 @@ from ..analysis.outcome import OUTCOMES
 from ..control.factory import make_controller, variant_values
 from ..campaign.parallel import run_campaign
 from ..campaign.report import rate_text, summary
+from ..campaign.results import holds_finished, prune_to_tables
 from ..campaign.spec import load_campaign
 from ..design.controller_design import checked_intervals
 from ..design.linear_model import model_matrices
@@ -45,8 +49,8 @@ from ..sim.simulate import simulate
 
 __all__ = ["SCENARIO", "FLIGHTS", "FAMILY", "CAMPAIGN", "exponent_root", "margins_of",
            "ends_rows", "partition_rows", "table1_rows", "family_rows", "flight_rows",
-           "baseline_rows", "campaign_rows", "baseline_campaign", "fly_baseline_campaigns",
-           "baseline_campaign_rows",
+           "baseline_rows", "phase_entry", "campaign_rows", "baseline_campaign",
+           "baseline_campaign_rows", "campaign_specs", "fly_campaigns", "campaign_blocks",
            "blocks", "main"]
 
 SCENARIO = "B1"
@@ -67,7 +71,7 @@ FAMILY = ((90.0, 10.0, 1.0), (60.0, 10.0, 1.0), (45.0, 10.0, 1.0), (30.0, 10.0, 
           (0.0, 30.0, 1.0), (0.0, 30.0, 3.0), (0.0, 20.0, 4.0), (0.0, 30.0, 4.0))
 CAMPAIGN = "B2_real_turbulence_noise"
 # The scenarios and the baselines (stock) of ``bt_baselines``.
-BASELINE_SCENARIOS = ("B1", "B2", "B2_real")
+BASELINE_SCENARIOS = ("B1", "B2", "B2_real", "M1")
 BASELINE_LAWS = ("px4", "ardupilot")
 
 
@@ -225,31 +229,44 @@ def flight_rows():
                            "altitude change [m]"], rows)
 
 
+def phase_entry(result, phase, after=None):
+    """'t (why)' of the first step in ``phase`` [s] (after the first step in ``after``,
+    when given) of a baseline's flight ``result``; 'never' when it does not come."""
+    phases = [c.phase for c in result.outputs]
+    start = phases.index(after) if after in phases else (0 if after is None else len(phases))
+    for k in range(start, len(phases)):
+        if phases[k] == phase:
+            return f"{result.record.t[k]:.3f} ({result.outputs[k].details.event or 'start'})"
+    return "never"
+
+
 def baseline_rows():
-    """B1, B2 and B2_real flown offline by each stock baseline: the outcome, when the law
-    reached its hover phase and why, the time to hover (the ``hover`` criterion), the
-    altitude lost and changed, the final speed over the ground."""
+    """B1, B2, B2_real and the whole flight M1 flown offline by each stock baseline: the
+    outcome, when the law flew in fixed-wing (M1: after its take-off's transition) and
+    when it reached the hover after its back-transition, and why, the time to hover (the
+    ``hover`` criterion), the altitude lost and changed, the final speed over the
+    ground."""
     rows = []
     for name in BASELINE_SCENARIOS:
         for law in BASELINE_LAWS:
             sc = load_scenario(name, variant_values(law))
-            res = simulate(sc, law=make_controller(sc))
+            controller = make_controller(sc)
+            res = simulate(sc, law=controller)
             m = scenario_metrics(res.record, sc)
-            phases = [c.phase for c in res.outputs]
-            if "hover" in phases:
-                k = phases.index("hover")
-                switch = f"{res.record.t[k]:.3f} ({res.outputs[k].details.event})"
-            else:
-                switch = "never"
             hover = m["time_to_hover"]
+            # a back-transition path starts in fixed-wing (trimmed level flight)
+            fixed_wing = ("0.000 (start)" if controller.initial_phase == "fixed_wing"
+                          else phase_entry(res, "fixed_wing"))
             rows.append([name, law, m["outcome"] + (f" ({', '.join(m['criteria'])})"
                                                     if m["criteria"] else ""),
-                         switch, f"{hover:.2f}" if math.isfinite(hover) else "never",
+                         fixed_wing,
+                         phase_entry(res, "hover", after="back_transition"),
+                         f"{hover:.2f}" if math.isfinite(hover) else "never",
                          f"{m['altitude_lost']:.2f}", f"{m['altitude_change']:.2f}",
                          f"{m['final_speed']:.3f}"])
-    return markdown_table(["scenario", "law", "outcome", "hover phase from [s] (why)",
-                           "time to hover [s]", "altitude lost [m]", "altitude change [m]",
-                           "final V [m/s]"], rows)
+    return markdown_table(["scenario", "law", "outcome", "fixed-wing from [s] (why)",
+                           "hover phase from [s] (why)", "time to hover [s]",
+                           "altitude lost [m]", "altitude change [m]", "final V [m/s]"], rows)
 
 
 def campaign_rows(directory):
@@ -285,35 +302,57 @@ def baseline_campaign_rows(root):
         "", "Broken criteria (a flight may break several): " + "; ".join(reasons) + "."]
 
 
-def fly_baseline_campaigns(root):
-    """Fly CAMPAIGN by each stock baseline into ``root``/<law>."""
-    for law in BASELINE_LAWS:
-        run_campaign(baseline_campaign(law), Path(root) / law, progress=False)
+def campaign_specs():
+    """{law: the CampaignSpec it flies}: CAMPAIGN by the paper's law (``lq``, as the file
+    says), and by each stock baseline."""
+    return {"lq": load_campaign(CAMPAIGN), **{law: baseline_campaign(law)
+                                             for law in BASELINE_LAWS}}
 
 
-def blocks(campaign_directory):
-    """{block name: lines} of docs/back-transition.md; the campaign is flown into
-    ``campaign_directory``, the baselines' beside it."""
-    campaign_directory = Path(campaign_directory)
-    run_campaign(load_campaign(CAMPAIGN), campaign_directory, progress=False)
-    baselines = campaign_directory.parent / (campaign_directory.name + "_baselines")
-    fly_baseline_campaigns(baselines)
+def fly_campaigns(root):
+    """Fly each of ``campaign_specs()`` into ``root``/<law> unless all its flights are
+    there already (a partial or another campaign's directory: ParameterError, or flown
+    anew), then prune it to its tables (campaign.results.prune_to_tables)."""
+    root = Path(root)
+    for law, spec in campaign_specs().items():
+        directory = root / law
+        if holds_finished(directory, spec):
+            continue
+        if directory.exists():
+            shutil.rmtree(directory)        # a partial run: fly it whole again
+        run_campaign(spec, directory, progress=False)
+        prune_to_tables(directory)
+
+
+def campaign_blocks(root):
+    """``bt_campaign`` and ``bt_baseline_campaign`` from the tables stored in ``root``."""
+    root = Path(root)
+    return {"bt_campaign": campaign_rows(root / "lq"),
+            "bt_baseline_campaign": baseline_campaign_rows(root)}
+
+
+def blocks(root):
+    """{block name: lines} of docs/back-transition.md; the campaigns flown into ``root``
+    (``fly_campaigns``: those already there are read, not flown again)."""
+    fly_campaigns(root)
     return {"bt_ends": ends_rows(), "bt_partition": partition_rows(),
             "bt_table1": table1_rows(), "bt_level_table": table1_rows(LEVEL),
             "bt_family": family_rows(),
             "bt_flights": flight_rows(), "bt_baselines": baseline_rows(),
-            "bt_campaign": campaign_rows(campaign_directory),
-            "bt_baseline_campaign": baseline_campaign_rows(baselines)}
+            **campaign_blocks(root)}
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="back_transition",
                                      description=__doc__.split("\n\n")[0])
     parser.add_argument("--update-doc", help="rewrite the generated blocks of this file")
-    parser.add_argument("--keep", help="keep the campaign's result directory here")
+    parser.add_argument("--campaign-dir",
+                        help="the campaigns' result directories, <dir>/<law> (kept; a "
+                             "campaign found whole there is not flown again); default: a "
+                             "temporary directory, every campaign flown")
     args = parser.parse_args(argv)
     with tempfile.TemporaryDirectory(prefix="swqa_back_") as scratch:
-        out = blocks(Path(args.keep or scratch) / CAMPAIGN)
+        out = blocks(Path(args.campaign_dir or scratch))
     print_blocks(out)
     if args.update_doc:
         update_blocks(args.update_doc, out)

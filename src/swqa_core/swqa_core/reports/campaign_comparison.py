@@ -22,8 +22,8 @@ slower to reach level flight from one that never does (CAMPAIGNS).
 ``fly_campaigns(root)`` flies every law x scenario into ``root/<scenario>/<law>/`` (a
 campaign result directory, campaign.results; ``px4:path`` as ``px4_path``), on up to
 ``processes`` processes, one campaign each; a directory whose flights are all on disk is
-left as it is. Only campaign.yaml and the chunk tables are kept (``prune``): the series
-(chunks/*.npz, 1.2 MB per 200 flights) and the assembled copies of the table
+left as it is. Only campaign.yaml and the chunk tables are kept
+(``campaign.results.prune_to_tables``): the series (chunks/*.npz, 1.2 MB per 200 flights) and the assembled copies of the table
 (flights.parquet/.csv) are removed, so ``CampaignDirectory(dir).table()`` reads the
 results and ``campaign_flight_scenario(dir, k)`` re-creates any flight.
 
@@ -45,15 +45,14 @@ from pathlib import Path
 import numpy as np
 
 from ..campaign.report import mcnemar_exact as mcnemar, rate as _rate
-from ..campaign.results import CampaignDirectory
+from ..campaign.results import CampaignDirectory, holds_finished, prune_to_tables
 from ..campaign.spec import campaign_from_mapping
 from ..control.factory import variant_values
-from ..errors import ParameterError
 from ..analysis.docblocks import markdown_table
 from ..analysis.outcome import JUDGING_HORIZON, OUTCOMES, REFUSED
 
 __all__ = ["LAWS", "CAMPAIGNS", "SCENARIOS", "FLIGHTS", "SEED", "UNCERTAINTY", "campaign_spec",
-           "campaign_directory", "fly_campaigns", "prune", "load_results", "paired",
+           "campaign_directory", "fly_campaigns", "load_results", "paired",
            "mcnemar", "outcome_table", "paired_table", "metrics_table", "flying_table",
            "comparison_blocks", "FLYING_RECORD"]
 
@@ -112,42 +111,20 @@ def campaign_spec(scenario, law, flights=FLIGHTS, seed=SEED):
         "vary": {k: dict(v) for k, v in vary.items()}})
 
 
-def prune(directory):
-    """Keep campaign.yaml and chunks/*.parquet of a finished result directory."""
-    directory = Path(directory)
-    for name in ("flights.parquet", "flights.csv"):
-        (directory / name).unlink(missing_ok=True)
-    for npz in (directory / "chunks").glob("*.npz"):
-        npz.unlink()
-
-
-def _complete(directory, spec):
-    """True when every flight of ``spec`` is on disk; ParameterError when the directory
-    holds another campaign (the stored one is not to be taken for this one)."""
-    out = CampaignDirectory(directory)
-    if not (out.path / "campaign.yaml").is_file():
-        return False
-    stored, _, _ = out.open()
-    if stored.to_mapping() != spec.to_mapping():
-        raise ParameterError(f"{directory} holds another campaign than {spec.name}'s "
-                             f"(campaign.yaml differs): remove it to fly this one")
-    return sum(b - a for a, b in out.done()) == spec.total
-
-
 def _fly_one_campaign(job):
     """(scenario, law, wall time [s] or None when already on disk) of one campaign."""
     root, scenario, law, flights, seed = job
     from ..campaign.parallel import run_campaign
     spec = campaign_spec(scenario, law, flights, seed)
     directory = campaign_directory(root, scenario, law)
-    if _complete(directory, spec):
+    if holds_finished(directory, spec):
         return scenario, law, None
     if directory.exists():
         shutil.rmtree(directory)     # a partial run: fly it whole again (one chunk)
     started = time.perf_counter()
     run_campaign(spec, directory, workers=0, progress=False)
     elapsed = time.perf_counter() - started
-    prune(directory)
+    prune_to_tables(directory)
     return scenario, law, elapsed
 
 
