@@ -20,7 +20,7 @@ from swqa_core.analysis.docblocks import stale_blocks
 from swqa_core.analysis.metrics import scenario_metrics
 from swqa_core.campaign.engine import METRICS
 from swqa_core.campaign.examples import EXAMPLES, blocks
-from swqa_core.campaign.report import (rank_correlation, upper_bound_no_events,
+from swqa_core.campaign.report import (rank_correlation, ranks, upper_bound_no_events,
                                        wilson_interval, write_report)
 from swqa_core.campaign.results import CampaignDirectory, campaign_flight_scenario
 from swqa_core.campaign.sampling import BLOCK, draw, key_words, plan_flights
@@ -352,6 +352,16 @@ def test_wilson_interval_and_the_bound_without_events():
     # 0 events in n: 1 - 0.05^(1/n); n = 200: 1 - exp(-2.995732 / 200) = 1 - 0.985133.
     assert upper_bound_no_events(200) == pytest.approx(0.014867, abs=1e-6)
     assert upper_bound_no_events(1) == pytest.approx(0.95)
+
+
+def test_ranks_share_the_mean_rank_of_their_ties():
+    # by hand: 2.0 twice takes ranks 2 and 3 -> 2.5; 5.0 three times 4, 5, 6 -> 5
+    x = np.array([5.0, 2.0, 1.0, 5.0, 2.0, 5.0, 9.0])
+    assert ranks(x).tolist() == [5.0, 2.5, 1.0, 5.0, 2.5, 5.0, 7.0]
+    from scipy.stats import rankdata
+    rng = np.random.default_rng(3)
+    draws = rng.integers(0, 30, 500).astype(float)       # many ties
+    assert np.array_equal(ranks(draws), rankdata(draws))
 
 
 def test_rank_correlation_and_its_interval():

@@ -123,6 +123,23 @@ def test_resolved_yaml_round_trips_and_needs_nothing_else(tmp_path):
     assert moved.aircraft.mass == 1.7 and moved.design.aircraft.mass == 1.44
 
 
+def test_with_values_rebuilds_only_the_sections_it_changes():
+    """A campaign's flights are with_values of one base: the result equals a scenario
+    built whole from its keys, the sections holding no changed key are the base's own
+    objects, and a changed section's own check still runs."""
+    from swqa_core.scenario.loader import Scenario
+    from swqa_core.schema import ConstraintError, build
+    base = load_scenario("S2_real")
+    flight = base.with_values({"aircraft.mass": 1.7, "wind.dryden.sigma_u": 0.3})
+    whole = build(Scenario, flight.flat(), flight.sources)
+    assert flight == whole and flight.flat() == whole.flat()
+    assert flight.aircraft.mass == 1.7 and flight.wind.dryden.sigma_u == 0.3
+    assert flight.path is base.path and flight.outcome is base.outcome
+    assert flight.wind is not base.wind and flight.wind.gust is base.wind.gust
+    with pytest.raises(ConstraintError, match="outcome.pitch_min"):
+        base.with_values({"outcome.pitch_min": base.outcome.pitch_max + 1.0})
+
+
 def test_check_model_auto_is_resolved():
     assert load_scenario("S1").design.check_model == "jacobian"
     assert load_scenario("S1", sets=["design.abar=paper"]).design.check_model == "paper"

@@ -254,6 +254,31 @@ def build(cls, values, sources=None, prefix=""):
         raise ConstraintError(f"{exc}" + (f" ({origin})" if origin else ""), exc.keys) from None
 
 
+def rebuild(obj, values, sources, changed, prefix=""):
+    """``obj`` (a built section object) with the flat ``values`` of the keys ``changed``
+    (a set of flat names): the sections holding none of them are the very objects of
+    ``obj`` (already checked), the others are built again, their own checks run, as
+    ``build`` does. A campaign makes each flight's scenario this way."""
+    cls = type(obj)
+    kwargs = {}
+    for f, hint in _fields(cls):
+        name = prefix + f.name
+        if "swqa_section" in f.metadata:
+            inner = name + "."
+            if any(c.startswith(inner) for c in changed):
+                kwargs[f.name] = rebuild(getattr(obj, f.name), values, sources, changed, inner)
+            else:
+                kwargs[f.name] = getattr(obj, f.name)
+        else:
+            kwargs[f.name] = values[name]
+    try:
+        return cls(**kwargs)
+    except ConstraintError as exc:
+        origin = "; ".join(f"{k} from {sources[k]}" for k in exc.keys
+                           if sources and k in sources)
+        raise ConstraintError(f"{exc}" + (f" ({origin})" if origin else ""), exc.keys) from None
+
+
 def flatten(obj, prefix=""):
     """{flat name: value} of a built section object (vectors as tuples)."""
     out = {}

@@ -40,7 +40,7 @@ from ..analysis.outcome import CRITERIA, OUTCOMES, REFUSED
 from .engine import SERIES, SERIES_STEP
 from .results import CampaignDirectory
 
-__all__ = ["wilson_interval", "upper_bound_no_events", "rank_correlation", "summary",
+__all__ = ["wilson_interval", "upper_bound_no_events", "ranks", "rank_correlation", "summary",
            "summary_lines", "rates_table", "write_report", "figures", "REPORT_METRICS",
            "Z95", "rate", "rate_text", "mcnemar_exact"]
 
@@ -72,9 +72,19 @@ def upper_bound_no_events(n, confidence=0.95):
     return 1.0 - (1.0 - confidence) ** (1.0 / n)
 
 
-def _ranks(x):
-    from scipy.stats import rankdata
-    return rankdata(x)
+def ranks(x):
+    """The ranks 1..n of the (n,) array ``x``, tied values sharing the mean of their
+    ranks (scipy.stats.rankdata's "average"; numpy here: scipy.stats costs a process 1.1 s
+    to import, longer than a campaign of 1000 flights takes to fly)."""
+    x = np.asarray(x)
+    order = np.argsort(x, kind="stable")
+    ordered = x[order]
+    first = np.r_[True, ordered[1:] != ordered[:-1]]      # a run of equal values starts
+    starts = np.flatnonzero(first)
+    ends = np.r_[starts[1:], len(x)]
+    out = np.empty(len(x))
+    out[order] = ((starts + 1 + ends) / 2.0)[np.cumsum(first) - 1]
+    return out
 
 
 def rank_correlation(x, y):
@@ -85,7 +95,7 @@ def rank_correlation(x, y):
     x, y = x[keep], y[keep]
     if len(x) < 4 or np.ptp(x) == 0 or np.ptp(y) == 0:
         return math.nan, math.nan, math.nan
-    rho = float(np.corrcoef(_ranks(x), _ranks(y))[0, 1])
+    rho = float(np.corrcoef(ranks(x), ranks(y))[0, 1])
     z, half = math.atanh(max(min(rho, 1 - 1e-15), -1 + 1e-15)), Z95 * 1.06 / math.sqrt(len(x) - 3)
     return rho, math.tanh(z - half), math.tanh(z + half)
 

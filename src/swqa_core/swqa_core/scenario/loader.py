@@ -37,7 +37,7 @@ from ..model.dynamics import LongitudinalModel
 from ..model.params import AircraftParams
 from ..model.sensors import SensorConfig
 from ..model.wind import WindConfig
-from ..schema import (build, coerce, flatten, from_default, keys, param, preset_value,
+from ..schema import (build, coerce, flatten, rebuild, from_default, keys, param, preset_value,
                       section, suggest)
 from ..sim.config import SimulationConfig
 from .config_paths import resolve_scenario_path
@@ -139,7 +139,10 @@ class Scenario:
             if (key.preset_key is not None and name not in values
                     and from_default(sources.get(name, "default"))):
                 flat[name], sources[name] = preset_value(key, flat[key.preset_key])
-        scenario = build(Scenario, flat, sources)
+        old = self._flat
+        changed = {name for name, value in flat.items()
+                   if name in values or value != old[name]}
+        scenario = rebuild(self, flat, sources, changed)
         object.__setattr__(scenario, "sources", sources)
         return scenario
 
