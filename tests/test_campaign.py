@@ -466,6 +466,17 @@ def test_local_cluster_of_two_gives_the_in_process_table(small, tmp_path):
     assert survivors(token) == [], "a Dask process outlived swqa-campaign"
 
 
+def test_the_local_clusters_workers_allocate_as_a_plain_process():
+    """Dask's nanny sets MALLOC_TRIM_THRESHOLD_=65536, which turns glibc's dynamic mmap
+    threshold off (every large array faulted in anew); local_cluster's workers get
+    WORKER_MALLOC instead."""
+    from dask.distributed import Client
+    from swqa_core.campaign.parallel import WORKER_MALLOC, local_cluster
+    with local_cluster(1) as cluster, Client(cluster) as client:
+        seen = client.run(lambda: {k: os.environ.get(k) for k in WORKER_MALLOC})
+    assert list(seen.values()) == [{k: str(v) for k, v in WORKER_MALLOC.items()}]
+
+
 def test_a_killed_campaign_resumes_from_its_finished_chunks(small, tmp_path):
     path, whole = small
     target = tmp_path / "killed"

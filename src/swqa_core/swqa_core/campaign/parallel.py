@@ -46,9 +46,16 @@ from .sampling import plan_flights
 from .spec import campaign_from_mapping
 
 __all__ = ["run_chunk", "run_campaign", "Progress", "CampaignError", "CampaignStopped",
-           "worker_version", "DASK_TIMEOUT"]
+           "worker_version", "local_cluster", "DASK_TIMEOUT", "WORKER_MALLOC"]
 
 DASK_TIMEOUT = 10.0         # [s] default of --dask-timeout
+# The malloc settings of the LocalCluster's workers. Dask's nanny sets
+# MALLOC_TRIM_THRESHOLD_=65536 in its workers (distributed.nanny.pre-spawn-environ), and
+# setting it turns glibc's dynamic mmap threshold off: every array above 128 kB is then
+# mapped and faulted in anew, and a chunk's thread spends 20 % of its time in the kernel
+# (0.35 s of 2.0 s per 500 S2_real flights; 0.02 s in a plain process). These restore a
+# plain process's behaviour (arrays up to 32 MiB reuse the heap); bench/campaign.py T2.
+WORKER_MALLOC = {"MALLOC_TRIM_THRESHOLD_": 128 * 2**20, "MALLOC_MMAP_THRESHOLD_": 32 * 2**20}
 _POLL = 0.5                 # [s] how often the driver looks at the scheduler while waiting
 _CACHE = DesignCache()      # a worker's designs, across its chunks
 # What each Dask worker evaluates before chunks are submitted: this package's version.
@@ -229,7 +236,7 @@ def _quiet_dask():
 def _run_dask_quietly(text, todo, store, workers, address, timeout, tally):
     import logging
 
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client
     from distributed.comm.addressing import get_address_host_port
 
     if address is not None:
@@ -254,14 +261,25 @@ def _run_dask_quietly(text, todo, store, workers, address, timeout, tally):
     # SIGINT ignored (kept through exec, and Python then leaves it so), and a worker the
     # nanny restarts later ignores it from its preload (dask_setup).
     with _sigint_ignored():
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               host="127.0.0.1", dashboard_address=None,
-                               scheduler_kwargs={"dashboard": False,
-                                                 "dashboard_address": "127.0.0.1:0"},
-                               preload=[__name__], silence_logs=logging.CRITICAL)
+        cluster = local_cluster(workers, preload=[__name__], silence_logs=logging.CRITICAL)
     with cluster, Client(cluster) as client:
         _check_workers(client, where, timeout)
         _submit(client, text, todo, store, where, timeout, tally)
+
+
+def local_cluster(workers, **kwargs):
+    """A Dask LocalCluster of ``workers`` worker processes of one thread each, on
+    127.0.0.1, without a dashboard, their malloc as a plain process's (WORKER_MALLOC);
+    ``kwargs`` go to LocalCluster."""
+    import dask
+    from dask.distributed import LocalCluster
+    environ = {f"distributed.nanny.pre-spawn-environ.{k}": v for k, v in WORKER_MALLOC.items()}
+    with dask.config.set(environ):
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                            host="127.0.0.1", dashboard_address=None,
+                            scheduler_kwargs={"dashboard": False,
+                                              "dashboard_address": "127.0.0.1:0"},
+                            **kwargs)
 
 
 def dask_setup(worker):

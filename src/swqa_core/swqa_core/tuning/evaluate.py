@@ -224,14 +224,13 @@ class Executor:
             return self
         import logging
 
-        from dask.distributed import Client, LocalCluster
+        from dask.distributed import Client
+
+        from ..campaign.parallel import local_cluster
         if self.address is not None:
             self._client = Client(self.address)
         else:
-            self._cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
-                                         processes=True, host="127.0.0.1",
-                                         dashboard_address=None,
-                                         silence_logs=logging.ERROR)
+            self._cluster = local_cluster(self.workers, silence_logs=logging.ERROR)
             self._client = Client(self._cluster)
         return self
 
