@@ -102,7 +102,7 @@ def graph(domain, tmp_path, monkeypatch):
     the test fails if a Fast DDS shared-memory file of ours is left behind. The test
     process itself (the probe) joins the domain explicitly; ROS_DOMAIN_ID is not put in
     its environment, so tools it starts lease domains of their own."""
-    from swqa_graph.processes import NodeProcess, clean_shared_memory, ros_env
+    from swqa_graph.processes import NodeProcess, clean_shared_memory, ros_env, stop_together
     env = ros_env(domain)
     monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     monkeypatch.delenv("ROS_DOMAIN_ID", raising=False)
@@ -128,9 +128,10 @@ def graph(domain, tmp_path, monkeypatch):
             return node
 
         def stop_all(self):
-            for node in reversed(self.nodes):
-                if node.stop(10.0) == -9:
-                    self.killed = True
+            """Every node at once (a node left waiting for a killed reader's
+            acknowledgements then costs the test its wait once, not once per node)."""
+            if -9 in stop_together(list(reversed(self.nodes)), 10.0):
+                self.killed = True
 
     harness = Graph()
     yield harness

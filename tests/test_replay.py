@@ -150,17 +150,17 @@ def test_a_bag_keeps_its_scenario_when_the_file_changes(tmp_path):
     scenario = tmp_path / "mine.yaml"
     scenario.write_text("base: S2\nfilter: {rho_x: 4.0}\n")
     bags = tmp_path / "bags"
-    proc = _tool("swqa-run", scenario, "--bag", "mine", "--bags-dir", bags)
+    flown = tmp_path / "flown.json"
+    proc = _tool("swqa-run", scenario, "--bag", "mine", "--bags-dir", bags, "--json", flown)
     assert proc.returncode == 0, proc.stderr[-2000:]
-    before = _tool("swqa-report", bags / "mine", "--out", tmp_path / "before")
-    assert before.returncode == 0, before.stderr
     scenario.write_text("base: S2\nfilter: {rho_x: 6.0}\naircraft: {mass: 1.7}\n")
     proc = _check(bag=bags / "mine")
     assert proc.returncode == 0 and "IDENTICAL" in proc.stdout, proc.stdout + proc.stderr
     after = _tool("swqa-report", bags / "mine", "--out", tmp_path / "after")
     assert after.returncode == 0, after.stderr
-    assert (tmp_path / "before" / "metrics.json").read_text() == \
-        (tmp_path / "after" / "metrics.json").read_text()
+    # the report judges the bag as the run did (the run's own metrics of the same bag)
+    table = json.loads((tmp_path / "after" / "metrics.json").read_text())
+    assert list(table.values()) == [json.loads(flown.read_text())["metrics"]]
 
 
 def test_a_bag_of_the_old_layout_is_refused_or_read_against_a_named_scenario(tmp_path):

@@ -9,6 +9,7 @@ import os
 import signal
 import sys
 import threading
+import time
 
 import rclpy
 from rclpy.duration import Duration
@@ -146,13 +147,18 @@ def _flush_publishers(node, timeout=FLUSH_TIMEOUT):
     """Wait until every reliable reader has acknowledged what the node published: a
     writer destroyed earlier takes its unacknowledged samples with it (the last state of
     a run, say, which the recorder must still get). A reader that is gone or never acks
-    costs at most ``timeout`` seconds."""
+    costs at most ``timeout`` seconds in all, not per publisher (a killed recorder's
+    readers stay matched until their lease ends, and each publisher waited its own
+    ``timeout`` for them)."""
     if not rclpy.ok():
         return
-    deadline = Duration(seconds=timeout)
+    end = time.monotonic() + timeout
     for publisher in list(node.publishers):
+        left = end - time.monotonic()
+        if left <= 0.0:
+            break
         try:
-            publisher.wait_for_all_acked(deadline)
+            publisher.wait_for_all_acked(Duration(seconds=left))
         except Exception:   # noqa: BLE001  a publisher being torn down: nothing to flush
             pass
 
