@@ -246,12 +246,7 @@ def build(cls, values, sources=None, prefix=""):
             kwargs[f.name] = build(hint, values, sources, name + ".")
         else:
             kwargs[f.name] = values[name]
-    try:
-        return cls(**kwargs)
-    except ConstraintError as exc:
-        origin = "; ".join(f"{k} from {sources[k]}" for k in exc.keys
-                           if sources and k in sources)
-        raise ConstraintError(f"{exc}" + (f" ({origin})" if origin else ""), exc.keys) from None
+    return _checked(cls, kwargs, sources)
 
 
 def rebuild(obj, values, sources, changed, prefix=""):
@@ -271,6 +266,12 @@ def rebuild(obj, values, sources, changed, prefix=""):
                 kwargs[f.name] = getattr(obj, f.name)
         else:
             kwargs[f.name] = values[name]
+    return _checked(cls, kwargs, sources)
+
+
+def _checked(cls, kwargs, sources):
+    """``cls(**kwargs)``; a ConstraintError of its own checks gets the sources of its keys
+    appended."""
     try:
         return cls(**kwargs)
     except ConstraintError as exc:
