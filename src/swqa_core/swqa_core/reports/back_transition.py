@@ -12,7 +12,8 @@ speeds: refused, or their partition's exponent and margins), ``bt_flights`` (B1,
 B2_real offline, two variants, and the whole flight M1), ``bt_baselines`` (B1, B2,
 B2_real and M1 flown by the stock autopilot baselines px4 and ardupilot, offline) and
 ``bt_campaign`` (the 200 flights of B2_real_turbulence_noise), ``bt_baseline_campaign``
-(the same 200 flights flown by each stock baseline). The campaigns' result directories
+(the same 200 flights flown by each stock baseline), ``bt_px4_falls`` (the flights of
+stock PX4 among them that fell). The campaigns' result directories
 are kept in docs/back-transition/campaigns/<law> (``make docs`` passes ``--campaign-dir``;
 a campaign found whole there is read, not flown again), pruned to their tables.
 
@@ -51,6 +52,7 @@ __all__ = ["SCENARIO", "FLIGHTS", "FAMILY", "CAMPAIGN", "exponent_root", "margin
            "ends_rows", "partition_rows", "table1_rows", "family_rows", "flight_rows",
            "baseline_rows", "phase_entry", "campaign_rows", "baseline_campaign",
            "baseline_campaign_rows", "campaign_specs", "fly_campaigns", "campaign_blocks",
+           "fall_rows",
            "blocks", "main"]
 
 SCENARIO = "B1"
@@ -324,11 +326,40 @@ def fly_campaigns(root):
         prune_to_tables(directory)
 
 
+def fall_rows(root, law="px4"):
+    """The flights of ``law``'s stored campaign (``root``/<law>) that fell: when the
+    altitude first went more than outcome.altitude_loss_max below the start, how far it
+    went, the turbulence intensities of the draw, and the paper's law's outcome on the
+    same draw (``root``/lq); then the median intensities of the fallen and of all."""
+    from ..campaign.results import CampaignDirectory
+    table = CampaignDirectory(Path(root) / law).table().to_pydict()
+    paper = CampaignDirectory(Path(root) / "lq").table().to_pydict()
+    fell = [i for i, o in enumerate(table["outcome"]) if o == "fell"]
+    keys = ("wind.dryden.sigma_u", "wind.dryden.sigma_w")
+    rows = [[table["flight"][i], f"{table['altitude_loss_at'][i]:.2f}",
+             f"{table['altitude_lost'][i]:.2f}",
+             *(f"{table[k][i]:.3f}" for k in keys), paper["outcome"][i]] for i in fell]
+    if not fell:
+        return [f"No flight of {law} fell."]
+
+    def median(k, index):
+        return f"{np.median([table[k][i] for i in index]):.3f}"
+    everyone = range(len(table["flight"]))
+    return markdown_table(["flight", "altitude loss crossed at [s]", "altitude lost [m]",
+                           "sigma_u [m/s]", "sigma_w [m/s]", "lq on the same draw"], rows) + [
+        "", f"Median sigma_u / sigma_w: of the {len(fell)} that fell "
+            f"{median(keys[0], fell)} / {median(keys[1], fell)} m/s, of all "
+            f"{len(table['flight'])} {median(keys[0], everyone)} / "
+            f"{median(keys[1], everyone)} m/s."]
+
+
 def campaign_blocks(root):
-    """``bt_campaign`` and ``bt_baseline_campaign`` from the tables stored in ``root``."""
+    """``bt_campaign``, ``bt_baseline_campaign`` and ``bt_px4_falls`` from the tables
+    stored in ``root``."""
     root = Path(root)
     return {"bt_campaign": campaign_rows(root / "lq"),
-            "bt_baseline_campaign": baseline_campaign_rows(root)}
+            "bt_baseline_campaign": baseline_campaign_rows(root),
+            "bt_px4_falls": fall_rows(root)}
 
 
 def blocks(root):
