@@ -67,10 +67,18 @@ baselines-campaigns: setup
 	@$(ENV) nice -n 10 swqa-compare --campaign --processes 2 \
 	    --campaign-dir docs/baselines/campaigns --update-doc docs/baselines.md > /dev/null
 
-# docs/figures: S1, S2, S3 flown through the graph, then the paper's Fig. 2 and Fig. 3.
+# docs/figures: S1, S2, S3 flown through the graph, then the paper's Fig. 2 and Fig. 3; the
+# same of B1, B2, B2_real (docs/figures/back-transition) and of M1 (docs/figures/mission).
+# swqa-run's exit is the flight's outcome (6-8 for a flight that did not succeed): only a
+# failed run (1) or bad input (2) stops it.
 figures: setup
-	@$(ENV) for s in S1 S2 S3; do swqa-run $$s --bag docs_$$s --overwrite > /dev/null || exit 1; done; \
-	    swqa-report bags/docs_S1 bags/docs_S2 bags/docs_S3 --out docs/figures
+	@$(ENV) for s in S1 S2 S3 B1 B2 B2_real M1; do \
+	        swqa-run $$s --bag docs_$$s --overwrite > /dev/null; rc=$$?; \
+	        if [ $$rc -eq 1 ] || [ $$rc -eq 2 ]; then echo "swqa-run $$s failed ($$rc)"; exit 1; fi; \
+	    done; \
+	    swqa-report bags/docs_S1 bags/docs_S2 bags/docs_S3 --out docs/figures && \
+	    swqa-report bags/docs_B1 bags/docs_B2 bags/docs_B2_real --out docs/figures/back-transition && \
+	    swqa-report bags/docs_M1 --out docs/figures/mission
 
 # The small S2 bag the tests replay (bags/golden/S2).
 golden: setup

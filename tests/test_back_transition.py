@@ -305,3 +305,22 @@ def test_doc_family_is_current():
     assert _stale({"bt_family": report.family_rows()}) == [], (
         "stale: run python -m swqa_core.reports.back_transition --update-doc "
         "docs/back-transition.md")
+
+
+@pytest.mark.parametrize("folder,names", [("back-transition", ("B1", "B2", "B2_real")),
+                                          ("mission", ("M1",))])
+def test_doc_figures_are_of_todays_flights(folder, names):
+    """docs/figures/<folder> (make figures: the flights through the graph, then
+    swqa-report): the metrics swqa-report wrote beside the figures, from the bags the
+    figures are drawn from, are today's offline flights' to 1e-9 (else run make figures),
+    and the doc shows its figures."""
+    stored = json.loads((ROOT / "docs" / "figures" / folder / "metrics.json").read_text())
+    assert list(stored) == list(names)
+    for name in names:
+        sc = load_scenario(name)
+        offline = scenario_metrics(simulate(sc).record, sc)
+        assert metric_differences(stored[name], offline, 1e-9) == [], (
+            f"docs/figures/{folder} is not of today's {name}: run make figures")
+    for figure in ("fig2.png", "fig3.png"):
+        assert (ROOT / "docs" / "figures" / folder / figure).is_file()
+        assert f"figures/{folder}/{figure}" in DOC.read_text()

@@ -124,6 +124,23 @@ def test_report_writes_every_panel_and_the_runner_metrics(tmp_path):
     assert f"| iae_y | {summaries['S1']['iae_y']:.6g} | {summaries['S3']['iae_y']:.6g} |" in text
 
 
+def test_doc_figures_are_of_todays_flights():
+    """docs/figures (make figures: S1, S2, S3 through the graph, then swqa-report): the
+    metrics swqa-report wrote beside the figures, from the bags they are drawn from, are
+    today's offline flights' to 1e-9 (else run make figures)."""
+    from metric_checks import metric_differences
+    from swqa_core.analysis.metrics import scenario_metrics
+    from swqa_core.scenario import load_scenario
+    from swqa_core.sim.simulate import simulate
+    stored = json.loads((ROOT / "docs" / "figures" / "metrics.json").read_text())
+    assert list(stored) == ["S1", "S2", "S3"]
+    for name, metrics in stored.items():
+        sc = load_scenario(name)
+        offline = scenario_metrics(simulate(sc).record, sc)
+        assert metric_differences(metrics, offline, 1e-9) == [], (
+            f"docs/figures is not of today's {name}: run make figures")
+
+
 def test_player_selects_and_remaps_topics(graph, probe):
     got = []
     probe.create_subscription(PlantState, "/replayed/state", got.append, topics.DATA_QOS)
