@@ -30,10 +30,12 @@ import collections
 import contextlib
 import functools
 import hashlib
+import shutil
 import signal
 import sys
 import threading
 import time
+from pathlib import Path
 
 import yaml
 
@@ -41,12 +43,13 @@ from ..errors import ParameterError, SwqaError
 from ..scenario import load_scenario
 from ..version import project_version
 from .engine import DesignCache, fly_flights, series_grid
-from .results import CampaignDirectory, chunk_table
+from .results import CampaignDirectory, chunk_table, holds_finished, prune_to_tables
 from .sampling import plan_flights
 from .spec import campaign_from_mapping
 
 __all__ = ["run_chunk", "run_campaign", "Progress", "CampaignError", "CampaignStopped",
-           "worker_version", "local_cluster", "DASK_TIMEOUT", "WORKER_MALLOC"]
+           "worker_version", "local_cluster", "run_stored_campaign", "DASK_TIMEOUT",
+           "WORKER_MALLOC"]
 
 DASK_TIMEOUT = 10.0         # [s] default of --dask-timeout
 # The malloc settings of the LocalCluster's workers. Dask's nanny sets
@@ -201,6 +204,23 @@ def run_campaign(spec, directory, workers=0, address=None, progress=True,
             bar.close()
     out.assemble()
     return out
+
+
+def run_stored_campaign(spec, directory):
+    """A campaign kept in the repository (a doc's): fly ``spec`` into ``directory`` in
+    this process unless every flight is there already (another campaign's directory:
+    ParameterError; a partial one is flown anew, whole), then prune it to its tables
+    (results.prune_to_tables). The wall time [s] of the flying; None when on disk."""
+    directory = Path(directory)
+    if holds_finished(directory, spec):
+        return None
+    if directory.exists():
+        shutil.rmtree(directory)
+    started = time.perf_counter()
+    run_campaign(spec, directory, workers=0, progress=False)
+    elapsed = time.perf_counter() - started
+    prune_to_tables(directory)
+    return elapsed
 
 
 def _run_dask(text, todo, store, workers, address, timeout, tally):

@@ -26,7 +26,6 @@ below the take-off's e* = 0.2490 on the check model).
 import argparse
 import dataclasses
 import math
-import shutil
 import sys
 import tempfile
 from pathlib import Path
@@ -37,9 +36,9 @@ from ..analysis.docblocks import markdown_table, print_blocks, update_blocks
 from ..analysis.metrics import scenario_metrics
 from ..analysis.outcome import OUTCOMES
 from ..control.factory import make_controller, variant_values
-from ..campaign.parallel import run_campaign
+from ..campaign.parallel import run_stored_campaign
 from ..campaign.report import rate_text, summary
-from ..campaign.results import holds_finished, prune_to_tables
+from ..campaign.results import CampaignDirectory
 from ..campaign.spec import load_campaign
 from ..design.controller_design import checked_intervals
 from ..design.linear_model import model_matrices
@@ -271,11 +270,16 @@ def baseline_rows():
                            "altitude lost [m]", "altitude change [m]", "final V [m/s]"], rows)
 
 
+def _reasons(s):
+    """'criterion count, ...' of a campaign summary's broken criteria, most first."""
+    return ", ".join(f"{k} {v}" for k, v in sorted(s["reasons"].items(),
+                                                   key=lambda kv: (-kv[1], kv[0])))
+
+
 def campaign_rows(directory):
     """The rates of the campaign flown into ``directory``, Wilson 95 % intervals."""
     s = summary(directory)
-    reasons = ", ".join(f"{k} {v}" for k, v in sorted(s["reasons"].items(),
-                                                      key=lambda kv: (-kv[1], kv[0])))
+    reasons = _reasons(s)
     return markdown_table(["campaign", "flown", *OUTCOMES],
                           [[CAMPAIGN, s["flown"], *(rate_text(s["rates"][c])
                                                     for c in OUTCOMES)]]) + [
@@ -298,8 +302,7 @@ def baseline_campaign_rows(root):
     for law in BASELINE_LAWS:
         s = summary(root / law)
         rows.append([law, s["flown"], *(rate_text(s["rates"][c]) for c in OUTCOMES)])
-        reasons.append(f"{law}: " + ", ".join(
-            f"{k} {v}" for k, v in sorted(s["reasons"].items(), key=lambda kv: (-kv[1], kv[0]))))
+        reasons.append(f"{law}: {_reasons(s)}")
     return markdown_table([f"{CAMPAIGN} flown by", "flown", *OUTCOMES], rows) + [
         "", "Broken criteria (a flight may break several): " + "; ".join(reasons) + "."]
 
@@ -312,18 +315,10 @@ def campaign_specs():
 
 
 def fly_campaigns(root):
-    """Fly each of ``campaign_specs()`` into ``root``/<law> unless all its flights are
-    there already (a partial or another campaign's directory: ParameterError, or flown
-    anew), then prune it to its tables (campaign.results.prune_to_tables)."""
-    root = Path(root)
+    """Fly each of ``campaign_specs()`` into ``root``/<law>
+    (campaign.parallel.run_stored_campaign: one found whole there is not flown again)."""
     for law, spec in campaign_specs().items():
-        directory = root / law
-        if holds_finished(directory, spec):
-            continue
-        if directory.exists():
-            shutil.rmtree(directory)        # a partial run: fly it whole again
-        run_campaign(spec, directory, progress=False)
-        prune_to_tables(directory)
+        run_stored_campaign(spec, Path(root) / law)
 
 
 def fall_rows(root, law="px4"):
@@ -331,7 +326,6 @@ def fall_rows(root, law="px4"):
     altitude first went more than outcome.altitude_loss_max below the start, how far it
     went, the turbulence intensities of the draw, and the paper's law's outcome on the
     same draw (``root``/lq); then the median intensities of the fallen and of all."""
-    from ..campaign.results import CampaignDirectory
     table = CampaignDirectory(Path(root) / law).table().to_pydict()
     paper = CampaignDirectory(Path(root) / "lq").table().to_pydict()
     fell = [i for i, o in enumerate(table["outcome"]) if o == "fell"]

@@ -38,14 +38,13 @@ and worst over the flown flights.
 import json
 import math
 import os
-import shutil
 import time
 from pathlib import Path
 
 import numpy as np
 
 from ..campaign.report import mcnemar_exact as mcnemar, rate as _rate
-from ..campaign.results import CampaignDirectory, holds_finished, prune_to_tables
+from ..campaign.results import CampaignDirectory
 from ..campaign.spec import campaign_from_mapping
 from ..control.factory import variant_values
 from ..analysis.docblocks import markdown_table
@@ -114,18 +113,9 @@ def campaign_spec(scenario, law, flights=FLIGHTS, seed=SEED):
 def _fly_one_campaign(job):
     """(scenario, law, wall time [s] or None when already on disk) of one campaign."""
     root, scenario, law, flights, seed = job
-    from ..campaign.parallel import run_campaign
+    from ..campaign.parallel import run_stored_campaign
     spec = campaign_spec(scenario, law, flights, seed)
-    directory = campaign_directory(root, scenario, law)
-    if holds_finished(directory, spec):
-        return scenario, law, None
-    if directory.exists():
-        shutil.rmtree(directory)     # a partial run: fly it whole again (one chunk)
-    started = time.perf_counter()
-    run_campaign(spec, directory, workers=0, progress=False)
-    elapsed = time.perf_counter() - started
-    prune_to_tables(directory)
-    return scenario, law, elapsed
+    return scenario, law, run_stored_campaign(spec, campaign_directory(root, scenario, law))
 
 
 def _one_thread():
