@@ -6,6 +6,9 @@ VENV := .venv
 STAMP := $(VENV)/.requirements.stamp
 ENV := source scripts/env.sh &&
 PYTEST_ARGS ?=
+# make test runs the test files in this many pytest-xdist workers, a file's tests in one
+# worker in order (0: all in this process, as plain pytest does).
+TEST_WORKERS ?= 2
 
 .PHONY: setup build demo test reproduce docs figures golden bench clean tuning baselines-campaigns
 
@@ -30,7 +33,7 @@ demo: setup
 	@$(ENV) swqa-run S2 --bag S2_demo --overwrite
 
 test: setup
-	@$(ENV) python -m pytest tests $(PYTEST_ARGS)
+	@$(ENV) python -m pytest tests -n $(TEST_WORKERS) --dist loadfile $(PYTEST_ARGS)
 
 reproduce: setup
 	@$(ENV) swqa-reproduce --json docs/reproduction.json --update-doc docs/reproduction.md

@@ -73,14 +73,32 @@ def _stale(before, deadline=5.0):
         time.sleep(0.05)
 
 
-@pytest.fixture(scope="session", autouse=True)
-def no_stale_shared_memory_at_the_end():
-    """Also the tools' own processes (swqa-run, swqa-replay-check) must leave no stale
-    Fast DDS segment: checked once for the whole session."""
-    before = _shm_files()
-    yield
-    left = _stale(before)
-    assert not left, f"stale Fast DDS shared memory after the session: {sorted(left)[:5]}"
+# Also the tools' own processes (swqa-run, swqa-replay-check) must leave no stale Fast DDS
+# segment: checked once for the whole run, by the process that runs no test itself when
+# pytest-xdist runs the tests in workers (a worker that finished first would otherwise see
+# the segments of a process the other worker's test has just killed and not yet cleaned).
+_SHM_BEFORE = pytest.StashKey[set]()
+
+
+def _runs_the_session_check(config):
+    return not hasattr(config, "workerinput")        # not an xdist worker
+
+
+def pytest_sessionstart(session):
+    if _runs_the_session_check(session.config):
+        session.config.stash[_SHM_BEFORE] = _shm_files()
+
+
+def pytest_sessionfinish(session, exitstatus):
+    if not _runs_the_session_check(session.config) or _SHM_BEFORE not in session.config.stash:
+        return
+    left = _stale(session.config.stash[_SHM_BEFORE])
+    if left:
+        session.config.get_terminal_writer().line(
+            f"\nFAILED: stale Fast DDS shared memory after the session: {sorted(left)[:5]}",
+            red=True)
+        session.exitstatus = pytest.ExitCode.TESTS_FAILED
+
 
 
 @pytest.fixture
