@@ -250,3 +250,15 @@ def test_composed_and_separate_processes_record_the_same_bag(tmp_path, name):
     assert _payloads(runs["all"], decoded=True) == _payloads(runs["separate"], decoded=True)
     log = (tmp_path / ".nodes_logs" / "composed.log").read_text()
     assert "swqa_plant" in log and "swqa_controller" in log    # one process, both nodes
+
+
+def test_a_composed_flight_of_more_than_5000_ticks_keeps_every_message(tmp_path):
+    """A reader in its writer's process counts every sample the writer keeps (all the
+    ticks of the flight): at Fast DDS's default limit of 5000 samples per reader, delivery
+    stopped at tick 5000 and the lock-step hung. config/fastdds.xml raises the limit."""
+    proc, summary = run(tmp_path, "S2", "--bag", "long", "--composed", "all", "--timeout", "60",
+                        "--set", "simulation.duration=25.5")
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    assert summary["plant"]["periods"] == 5100 and not summary["failures"]
+    assert summary["counts"] == {**{t: 5101 for t in TICK_TOPICS},
+                                 "/swqa/controller/status": 5101, "/swqa/scenario": 3}

@@ -26,8 +26,9 @@
     the default, enough to miss the plant's 1 s command timeout at the start of a
     lock-step run; 0.25 s bounds it, for about 80 kB/s of announcements between the two
     hosts (docs/two-hosts.md has the measurements).
-  - Reliability timers: the same as config/fastdds.xml (100 ms heartbeat, immediate
-    heartbeat response), which the default single-host runs load.
+  - Reliability timers and the readers' sample limit: the same as config/fastdds.xml
+    (100 ms heartbeat, immediate heartbeat response, 1 000 000 samples), which the
+    default single-host runs load.
 -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <transport_descriptors>
@@ -71,6 +72,9 @@
     </times>
   </publisher>
   <subscriber profile_name="swqa_reader" is_default_profile="true">
+    <topic>
+      <resourceLimitsQos><max_samples>1000000</max_samples></resourceLimitsQos>
+    </topic>
     <times>
       <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
     </times>
