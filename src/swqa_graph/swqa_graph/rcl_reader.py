@@ -88,6 +88,7 @@ def _libs():
             ctypes.c_void_p, _CALLBACK, ctypes.c_void_p]
         libc.sem_init.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_uint]
         libc.sem_clockwait.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.POINTER(_Timespec)]
+        libc.sem_trywait.argtypes = [ctypes.c_void_p]
         libc.sem_destroy.argtypes = [ctypes.c_void_p]
         _LIBS.update(rcl=rcl, rcutils=rcutils, libc=libc,
                      post=_CALLBACK(ctypes.cast(libc.sem_post, ctypes.c_void_p).value))
@@ -112,11 +113,21 @@ class Wakeup:
 
     def wait(self, deadline):
         """Block until a message may have arrived or ``deadline`` (time.monotonic) passed;
-        True if woken by a message."""
+        True if woken by a message.
+
+        Woken, it also consumes the posts of every other message that arrived meanwhile:
+        the caller takes all that is waiting before it waits again, so those posts would
+        only wake it to find nothing (a composed lock-step tick brings several messages,
+        and each empty pass takes once from every reader). A message that arrives after
+        this returns posts anew, so none is left unseen."""
         ns = max(int(deadline * 1e9), 0)
         self._timespec.tv_sec, self._timespec.tv_nsec = divmod(ns, 1_000_000_000)
-        return _LIBS["libc"].sem_clockwait(self._sem, time.CLOCK_MONOTONIC,
-                                           ctypes.byref(self._timespec)) == 0
+        libc = _LIBS["libc"]
+        if libc.sem_clockwait(self._sem, time.CLOCK_MONOTONIC, ctypes.byref(self._timespec)):
+            return False
+        while libc.sem_trywait(self._sem) == 0:
+            pass
+        return True
 
     def close(self):
         _LIBS["libc"].sem_destroy(self._sem)
