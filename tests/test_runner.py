@@ -3,8 +3,10 @@ it runs on a domain of its own, seen by the user, that nobody else is on."""
 
 import json
 import os
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -262,3 +264,45 @@ def test_a_composed_flight_of_more_than_5000_ticks_keeps_every_message(tmp_path)
     assert summary["plant"]["periods"] == 5100 and not summary["failures"]
     assert summary["counts"] == {**{t: 5101 for t in TICK_TOPICS},
                                  "/swqa/controller/status": 5101, "/swqa/scenario": 3}
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_an_interrupted_run_stops_its_nodes_and_keeps_the_bag(tmp_path, sig):
+    """Ctrl-C (or SIGTERM) mid-flight: swqa-run stops every node as at the end of a flight
+    (they run in sessions of their own, so the signal reaches only swqa-run), says in one
+    line what the bag kept, and exits 128 + the signal; the bag is closed and readable."""
+    from process_helpers import survivors
+    from swqa_bag.bag_reader import read_bag
+    token = f"SWQA_TEST_RUN={tmp_path}"
+    env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
+    env["SWQA_TEST_RUN"] = str(tmp_path)            # every node inherits it
+    log = tmp_path / "out.txt"
+    with open(log, "w") as out:
+        proc = subprocess.Popen([str(executable("swqa_bringup", "swqa-run")), "S2", "--bag", "cut",
+                                 "--bags-dir", str(tmp_path), "--json", str(tmp_path / "s.json"),
+                                 "--set", "simulation.duration=60"],
+                                stdout=out, stderr=subprocess.STDOUT, env=env)
+        assert wait_for_text(log, "flying S2: t =  1.00", 120), log.read_text()
+        proc.send_signal(sig)
+        code = proc.wait(60)
+    text = log.read_text()
+    assert code == 128 + sig, text
+    assert "Traceback" not in text and f"interrupted ({sig.name})" in text, text
+    assert survivors(token) == []
+    summary = json.loads((tmp_path / "s.json").read_text())
+    assert summary["interrupted"] == sig.name
+    written = summary["recorder"]["topics"]["/swqa/plant/state"]["written"]
+    bag = read_bag(tmp_path / "cut")
+    assert bag.recovery is None and (tmp_path / "cut" / "metadata.yaml").exists()
+    assert 200 < bag.count("/swqa/plant/state") == written < 12_001
+    assert [m.sequence for m in bag.messages["/swqa/plant/state"]] == list(range(written))
+
+
+def wait_for_text(path, text, timeout):
+    """Poll ``path`` until it contains ``text`` or ``timeout`` [s] passes."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if text in path.read_text():
+            return True
+        time.sleep(0.05)
+    return False

@@ -18,7 +18,9 @@ outcome when the run itself was sound (docs/outcomes.md): 0 success, 6 incomplet
 lost control (also when the plant's state diverged), 8 fell; 1 when the run failed (a
 node failed, a message was lost, a foreign publisher commanded the plant: its numbers
 cannot be trusted); 2 for invalid arguments and for a scenario whose design is refused
-before flying.
+before flying; 130 (SIGINT, Ctrl-C) or 143 (SIGTERM) when it was interrupted: it then
+stops the nodes as at the end of a flight (the bag keeps what was recorded, closed and
+indexed), says so in one line, and judges nothing.
 
 ``--controller`` flies another controller in place of swqa_controller/controller_node
 (swqa_controller:trim_controller, the open-loop baseline, is the template); it gets the
@@ -35,8 +37,10 @@ import importlib
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
+import threading
 import time
 from dataclasses import dataclass
 from datetime import datetime
@@ -70,6 +74,7 @@ class RunResult:
         self.exit_codes = {}
         self.domain = None
         self.links = {}         # link name -> the relay's report
+        self.interrupted = None  # the signal that interrupted the run (signal.Signals)
         self.marks = [("start", time.monotonic())]     # (phase ended, monotonic [s])
 
     def mark(self, phase):
@@ -80,6 +85,18 @@ class RunResult:
         """Wall time [s] of each phase of run_scenario, in order: {phase: seconds}."""
         return {name: round(t - self.marks[i][1], 4)
                 for i, (name, t) in enumerate(self.marks[1:])}
+
+
+class Interrupted(Exception):
+    """SIGINT or SIGTERM reached swqa-run (``signum``): the run stops its nodes."""
+
+    def __init__(self, signum):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signal.Signals(signum)
+
+
+def _raise_interrupted(signum, frame):
+    raise Interrupted(signum)
 
 
 def explicit_domain(value=None):
@@ -118,7 +135,7 @@ class _Plan:
         holds before its reader stops; the recorder last, once every writer has flushed
         what it sent."""
         def of(label):
-            return processes[label]
+            return processes.get(label)
         to_controller = [f"link_{s.link.name}" for s in self.links if s.link.reader == "controller"]
         to_plant = [f"link_{s.link.name}" for s in self.links if s.link.reader == "plant"]
         first = ["plant", *to_controller]
@@ -126,7 +143,7 @@ class _Plan:
         waves = [[of(n) for n in first], [of(n) for n in second], [of("recorder")]]
         unique, seen = [], set()
         for wave in waves:      # a composed process appears once, in its first wave
-            kept = [p for p in wave if id(p) not in seen]
+            kept = [p for p in wave if p is not None and id(p) not in seen]
             seen.update(id(p) for p in kept)
             if kept:
                 unique.append(kept)
@@ -181,10 +198,10 @@ def _plan(scenario, result, log_dir, controller, links, realtime, composed):
     return _Plan(nodes, inside, recorded, tuple(links), log_dir)
 
 
-def _launch(plan, env, node_process):
-    """Start every node (phase 2): {label: process}; the composed ones share one."""
+def _launch(plan, env, node_process, processes):
+    """Start every node (phase 2) into ``processes``, {label: process} (the composed ones
+    share one), as each starts: an interrupted launch stops those already started."""
     from swqa_bringup.container import spec_text
-    processes = {}
     if plan.composed:
         entries = []
         for label in plan.composed:
@@ -204,7 +221,6 @@ def _launch(plan, env, node_process):
             continue
         n = plan.nodes[label]
         processes[label] = node_process(label, n.package, n.exe, n.args, env, plan.log_dir)
-    return processes
 
 
 def _reports(plan):
@@ -235,28 +251,51 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
         result.mark("lease")
         say(f"swqa-run: ROS_DOMAIN_ID={leased} (watch it live with this ROS_DOMAIN_ID and "
             f"ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST)")
-        processes = _launch(plan, ros_env(leased), node_process)
-        result.mark("launch")
-        _preload_judges()           # while the nodes start, not before
-        _supervise(result, plan, processes, timeout, progress)
-        result.mark("flight")
-        _stop(result, plan, processes, stop_grace)
+        processes = {}
+        try:
+            _launch(plan, ros_env(leased), node_process, processes)
+            result.mark("launch")
+            _preload_judges()           # while the nodes start, not before
+            _supervise(result, plan, processes, timeout, progress)
+            result.mark("flight")
+        except (Interrupted, KeyboardInterrupt) as exc:
+            result.interrupted = getattr(exc, "signum", signal.SIGINT)
+            say(f"swqa-run: {result.interrupted.name}: stopping the nodes (the bag keeps "
+                f"what was recorded)")
+        with _signals_held():
+            _stop(result, plan, processes, stop_grace)
         result.mark("stop")
     _collect(result, plan, processes)
-    if result.recorder is not None:
+    if result.recorder is not None and result.interrupted is None:
         _judge(result, plan, scenario)
     result.mark("judge")
     return result
 
 
+class _signals_held:
+    """While the nodes stop, another SIGINT or SIGTERM waits (a second Ctrl-C would
+    otherwise leave them running); it is delivered when the block ends. Signals go to
+    the main thread only: elsewhere this does nothing."""
+
+    def __enter__(self):
+        self.held = threading.current_thread() is threading.main_thread()
+        if self.held:
+            signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+
+    def __exit__(self, *exc):
+        if self.held:
+            signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})
+        return False
+
+
 def _stop(result, plan, processes, stop_grace):
     """Stop the processes in waves (phase 5); their exit codes in ``result``."""
-    plant = processes["plant"]
+    plant = processes.get("plant")
     # The plant ends by itself once it has flown (its report): a plant alone in its
     # process is given the time to flush and exit while the others stop, and signalled
     # only if it hangs.
-    if plant is not processes["reference"] and plant.poll() is None and \
-            plan.nodes["plant"].report.exists():
+    if plant is not None and plant is not processes.get("reference") and \
+            plant.poll() is None and plan.nodes["plant"].report.exists():
         try:
             plant.proc.wait(stop_grace)
         except subprocess.TimeoutExpired:
@@ -283,7 +322,7 @@ def _collect(result, plan, processes):
     result.links = {s.link.name: reports[f"link_{s.link.name}"] for s in plan.links}
     if result.recorder is None:
         result.failures.append("the recorder gave no report (it did not end cleanly: see "
-                               f"{processes['recorder'].log_path})")
+                               f"{plan.log_dir / 'recorder.log'})")
     elif result.recorder.get("error"):
         result.failures.append(f"the recorder failed: {result.recorder['error']}")
 
@@ -455,16 +494,25 @@ def main(argv=None):
 
     print(f"swqa-run: {scenario.name} in {'real time' if args.realtime else 'lock-step'} "
           f"-> {bag_dir}" + (f", controller {controller}" if controller else ""), flush=True)
+    signal.signal(signal.SIGINT, _raise_interrupted)      # both stop the nodes first
+    signal.signal(signal.SIGTERM, _raise_interrupted)
     try:
         result = run_scenario(scenario, bag_dir, args.realtime, args.timeout, progress,
                               controller=controller, domain=domain,
-                              say=lambda text: print(text, flush=True), links=links,
-                              composed=args.composed)
+                              say=lambda text: print(("\n" if tty else "") + text,
+                                                     flush=True),
+                              links=links, composed=args.composed)
     except DomainBusy as exc:
         print(f"swqa-run: {exc}", file=sys.stderr)
         return ExitCode.BAD_INPUT
+    except (Interrupted, KeyboardInterrupt) as exc:     # before any node started
+        signum = getattr(exc, "signum", signal.SIGINT)
+        print(f"swqa-run: {signum.name} before the flight: nothing started", file=sys.stderr)
+        return 128 + signum
     if tty:
         print()
+    if result.interrupted is not None:
+        return _interrupted_status(result, args.json, scenario, bag_dir)
     print("\n".join(summary_lines(scenario, result, links)))
     if args.json:
         Path(args.json).write_text(json.dumps({
@@ -473,6 +521,25 @@ def main(argv=None):
             "counts": result.counts, "links": result.links, "phases": result.phases(),
             "failures": result.failures}, indent=2))
     return _exit_status(result)
+
+
+def _interrupted_status(result, json_path, scenario, bag_dir):
+    """What an interrupted run prints and writes (one line: where it stopped, what the bag
+    kept); its exit status, 128 + the signal."""
+    recorder = result.recorder or {}
+    kept = sum(c.get("written", 0) for c in recorder.get("topics", {}).values())
+    states = recorder.get("topics", {}).get(names.PLANT_STATE, {}).get("written", 0)
+    where = f" after {states} plant states" if states else ""
+    print(f"swqa-run: interrupted ({result.interrupted.name}){where}; the nodes stopped; "
+          f"the bag {bag_dir} keeps the {kept} messages recorded"
+          + ("" if result.recorder else " (the recorder gave no report)"), file=sys.stderr)
+    if json_path:
+        Path(json_path).write_text(json.dumps({
+            "scenario": scenario.name, "bag": str(bag_dir), "domain": result.domain,
+            "interrupted": result.interrupted.name, "plant": result.plant,
+            "recorder": result.recorder, "phases": result.phases(),
+            "failures": result.failures}, indent=2))
+    return 128 + result.interrupted
 
 
 def _exit_status(result):
