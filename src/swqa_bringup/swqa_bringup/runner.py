@@ -87,12 +87,14 @@ class RunResult:
                 for i, (name, t) in enumerate(self.marks[1:])}
 
 
-class Interrupted(Exception):
-    """SIGINT or SIGTERM reached swqa-run (``signum``): the run stops its nodes."""
+class Interrupted(KeyboardInterrupt):
+    """SIGINT or SIGTERM (``signum``) interrupted a run. run_scenario raises it once it has
+    stopped the nodes, with the RunResult of what they reported (``result``; None when
+    nothing had started); a caller that does not catch it is interrupted as by Ctrl-C."""
 
-    def __init__(self, signum):
+    def __init__(self, signum, result=None):
         super().__init__(signal.Signals(signum).name)
-        self.signum = signal.Signals(signum)
+        self.signum, self.result = signal.Signals(signum), result
 
 
 def _raise_interrupted(signum, frame):
@@ -242,7 +244,9 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
     (graph_container), "all" the recorder too; None one process per node.
 
     Phases: plan the nodes, lease a domain, launch, supervise the flight, stop the
-    processes in waves, collect their exit codes and reports, judge the bag.
+    processes in waves, collect their exit codes and reports, judge the bag. A
+    KeyboardInterrupt (or ``Interrupted``: swqa-run's SIGINT and SIGTERM) while the nodes
+    start or fly stops them in the same waves, then raises ``Interrupted`` with the result.
     """
     result = RunResult(bag_dir)
     plan = _plan(scenario, result, log_dir, controller, links, realtime, composed)
@@ -258,7 +262,7 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
             _preload_judges()           # while the nodes start, not before
             _supervise(result, plan, processes, timeout, progress)
             result.mark("flight")
-        except (Interrupted, KeyboardInterrupt) as exc:
+        except KeyboardInterrupt as exc:
             result.interrupted = getattr(exc, "signum", signal.SIGINT)
             say(f"swqa-run: {result.interrupted.name}: stopping the nodes (the bag keeps "
                 f"what was recorded)")
@@ -266,7 +270,9 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
             _stop(result, plan, processes, stop_grace)
         result.mark("stop")
     _collect(result, plan, processes)
-    if result.recorder is not None and result.interrupted is None:
+    if result.interrupted is not None:
+        raise Interrupted(result.interrupted, result)
+    if result.recorder is not None:
         _judge(result, plan, scenario)
     result.mark("judge")
     return result
@@ -505,14 +511,15 @@ def main(argv=None):
     except DomainBusy as exc:
         print(f"swqa-run: {exc}", file=sys.stderr)
         return ExitCode.BAD_INPUT
-    except (Interrupted, KeyboardInterrupt) as exc:     # before any node started
+    except KeyboardInterrupt as exc:
         signum = getattr(exc, "signum", signal.SIGINT)
-        print(f"swqa-run: {signum.name} before the flight: nothing started", file=sys.stderr)
-        return 128 + signum
+        if getattr(exc, "result", None) is None:
+            print(f"swqa-run: {signum.name}: stopped, with no node running (before the "
+                  f"flight or after its nodes had stopped)", file=sys.stderr)
+            return 128 + signum
+        return _interrupted_status(exc.result, args.json, scenario, bag_dir)
     if tty:
         print()
-    if result.interrupted is not None:
-        return _interrupted_status(result, args.json, scenario, bag_dir)
     print("\n".join(summary_lines(scenario, result, links)))
     if args.json:
         Path(args.json).write_text(json.dumps({
