@@ -10,10 +10,10 @@
     bag player, whose lock-step waits for acknowledgements, loads fastdds_player.xml;
   - a reader answers a heartbeat at once (default 5 ms);
   - a reader may hold up to 1 000 000 samples (default 5000). A reader in its writer's own
-    process (swqa-run --composed) counts every sample the writer still keeps, taken or
-    not, and the writers keep every tick of a flight (swqa_graph.topics.tick_qos): at the
-    default, delivery stopped after 5000 ticks and a composed lock-step flight longer than
-    25 s at 200 Hz hung (docs/design.md).
+    process (nodes composed in one process) counts every sample the writer still keeps,
+    taken or not, and the writers keep every tick of a flight (swqa_graph.topics.tick_qos):
+    at the default, delivery stopped after 5000 ticks and a composed lock-step flight
+    longer than 25 s at 200 Hz hung (docs/design.md).
   - a participant announces itself every 0.25 s (default 3 s): one that starts while the
     others are up often misses their answer to its first announcement and finds them only
     at their next periodic one (3 of 10 late joins took 0.74-2.5 s here with the default;

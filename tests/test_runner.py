@@ -3,6 +3,7 @@ it runs on a domain of its own, seen by the user, that nobody else is on."""
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -282,7 +283,7 @@ def test_an_interrupted_run_stops_its_nodes_and_keeps_the_bag(tmp_path, sig):
                                  "--bags-dir", str(tmp_path), "--json", str(tmp_path / "s.json"),
                                  "--set", "simulation.duration=60"],
                                 stdout=out, stderr=subprocess.STDOUT, env=env)
-        assert wait_for_text(log, "flying S2: t =  1.00", 120), log.read_text()
+        assert wait_for_progress(log, 1.0, 120), log.read_text()
         proc.send_signal(sig)
         code = proc.wait(60)
     text = log.read_text()
@@ -298,11 +299,13 @@ def test_an_interrupted_run_stops_its_nodes_and_keeps_the_bag(tmp_path, sig):
     assert [m.sequence for m in bag.messages["/swqa/plant/state"]] == list(range(written))
 
 
-def wait_for_text(path, text, timeout):
-    """Poll ``path`` until it contains ``text`` or ``timeout`` [s] passes."""
+def wait_for_progress(path, t, timeout):
+    """Poll swqa-run's output in ``path`` until a progress line ("flying S2: t = 1.75 / 60 s")
+    says ``t`` [s] of sim time or more, or ``timeout`` [s] passes."""
     end = time.monotonic() + timeout
     while time.monotonic() < end:
-        if text in path.read_text():
+        times = re.findall(r"flying \S+: t = +([0-9.]+) /", path.read_text())
+        if times and float(times[-1]) >= t:
             return True
         time.sleep(0.05)
     return False
