@@ -3,7 +3,9 @@ and on bags whose scenario file was edited after they were recorded."""
 
 import json
 import os
+import signal
 import subprocess
+import time
 from pathlib import Path
 
 import numpy as np
@@ -200,3 +202,25 @@ def test_a_bag_of_the_old_layout_is_refused_or_read_against_a_named_scenario(tmp
         assert "names scenario 'S2'" in proc.stderr and "--scenario" in proc.stderr
     proc = _check("--scenario", "S2", bag=old)
     assert proc.returncode == 0 and "IDENTICAL" in proc.stdout, proc.stdout + proc.stderr
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_an_interrupted_replay_check_stops_its_nodes(tmp_path, sig):
+    """Interrupted once its controller and player run, swqa-replay-check stops them (they
+    run in sessions of their own: the signal reaches only the tool), says so in one line
+    and exits 128 + the signal."""
+    from process_helpers import survivors
+    token = f"SWQA_TEST_REPLAY={tmp_path}"
+    env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
+    env["SWQA_TEST_REPLAY"] = str(tmp_path)         # its nodes inherit it
+    proc = subprocess.Popen([str(executable("swqa_bringup", "swqa-replay-check")), str(GOLDEN)],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    end = time.monotonic() + 120
+    while len(survivors(token)) < 3 and proc.poll() is None and time.monotonic() < end:
+        time.sleep(0.02)                 # the tool, its controller and its player
+    assert proc.poll() is None, proc.communicate()[0]
+    proc.send_signal(sig)
+    output = proc.communicate(timeout=60)[0]
+    assert proc.returncode == 128 + sig, output
+    assert "Traceback" not in output and f"interrupted ({sig.name}); its nodes stopped" in output
+    assert survivors(token) == []

@@ -20,7 +20,7 @@ from swqa_core.analysis.metrics import scenario_metrics
 from swqa_core.control.lq_bj import control_law
 from swqa_core.scenario import load_scenario
 from swqa_core.sim.simulate import simulate
-from swqa_graph.domains import domain_lease
+from swqa_graph.domains import DOMAINS, domain_lease, participant_ports
 from swqa_graph.processes import NodeProcess, executable, ros_env
 
 HERE = Path(__file__).resolve().parent
@@ -154,8 +154,10 @@ def test_runner_flies_a_swapped_controller(tmp_path):
 
 
 def test_runner_honours_an_explicit_domain(tmp_path):
-    with domain_lease() as free:
-        pass                                   # a domain nobody is on, released for the run
+    # A domain nobody is on, outside the range runs lease (DOMAINS: 11-100), so that no
+    # run of another test (pytest-xdist runs two files at once) takes it meanwhile.
+    assert max(DOMAINS) < 101
+    free = next(d for d in range(101, 233) if not participant_ports(d))
     proc, summary = run(tmp_path, "S1", "--bag", "mine", "--domain", str(free))
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert summary["domain"] == free and f"ROS_DOMAIN_ID={free}" in proc.stdout

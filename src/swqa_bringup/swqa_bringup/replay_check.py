@@ -16,6 +16,7 @@ without ``--scenario``: exit 2 with one line naming it.
 import argparse
 import json
 import os
+import signal
 import sys
 import tempfile
 import time
@@ -24,6 +25,7 @@ from pathlib import Path
 
 from swqa_bag.bag_reader import read_bag
 from swqa_bringup.bag_flight import bag_scenario
+from swqa_bringup.interrupts import raise_on_signals, signals_held
 from swqa_graph.params_file import ros_params_yaml
 from swqa_core.errors import SwqaError
 from swqa_graph import topics
@@ -94,18 +96,21 @@ def replay(bag, sets=(), scenario=None, timeout=120.0):
                                  lambda m: replayed.setdefault(m.sequence, m), topics.DATA_QOS)
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        controller = NodeProcess("controller", "swqa_controller", "controller_node",
-                                 ["--params-file", str(params)], env, logs)
-        player = None
+        controller = player = None
         try:
+            with signals_held():        # an interrupt waits until the process is ours to stop
+                controller = NodeProcess("controller", "swqa_controller", "controller_node",
+                                         ["--params-file", str(params)], env, logs)
             end = time.monotonic() + timeout
             while node.count_publishers(topics.COMMAND) < 1 and time.monotonic() < end:
                 if controller.poll() is not None:
                     raise RuntimeError("controller failed:\n" + controller.output()[-2000:])
                 executor.spin_once(timeout_sec=0.05)
-            player = NodeProcess("player", "swqa_bag", "player", [
-                "-p", f"bag:={bag}", "-p", "mode:=lock_step",
-                "-p", f"topics:=['{topics.REFERENCE}', '{topics.MEASURED_STATE}']"], env, logs)
+            with signals_held():
+                player = NodeProcess("player", "swqa_bag", "player", [
+                    "-p", f"bag:={bag}", "-p", "mode:=lock_step",
+                    "-p", f"topics:=['{topics.REFERENCE}', '{topics.MEASURED_STATE}']"],
+                    env, logs)
             while time.monotonic() < end and len(replayed) < len(recorded):
                 executor.spin_once(timeout_sec=0.05)
                 if player.poll() not in (None, 0):
@@ -116,11 +121,12 @@ def replay(bag, sets=(), scenario=None, timeout=120.0):
             while time.monotonic() < settle:
                 executor.spin_once(timeout_sec=0.05)
         finally:
-            for proc in (player, controller):
-                if proc is not None:
-                    proc.stop()
-            node.destroy_node()
-            rclpy.try_shutdown()
+            with signals_held():
+                for proc in (player, controller):
+                    if proc is not None:
+                        proc.stop()
+                node.destroy_node()
+                rclpy.try_shutdown()
     return recorded, replayed, times
 
 
@@ -134,11 +140,17 @@ def main(argv=None):
     parser.add_argument("--tolerance", type=float, default=1e-9)
     parser.add_argument("--json", help="also write the report to this file")
     args = parser.parse_args(argv)
+    raise_on_signals()          # SIGINT and SIGTERM: replay's finally stops its nodes first
     try:
         recorded, replayed, times = replay(args.bag, args.set, args.scenario)
     except (SwqaError, ValueError, OSError, RuntimeError) as exc:
         print(f"swqa-replay-check: {exc}", file=sys.stderr)
         return ExitCode.BAD_INPUT
+    except KeyboardInterrupt as exc:
+        signum = getattr(exc, "signum", signal.SIGINT)
+        print(f"swqa-replay-check: interrupted ({signum.name}); its nodes stopped",
+              file=sys.stderr)
+        return 128 + signum
     report = compare_commands(recorded, replayed, times, args.tolerance)
     print(f"replayed {len(replayed)} of {len(recorded)} recorded commands of {args.bag}"
           f" (tolerance {args.tolerance:g})")

@@ -40,7 +40,6 @@ import shutil
 import signal
 import subprocess
 import sys
-import threading
 import time
 from dataclasses import dataclass
 from datetime import datetime
@@ -48,6 +47,7 @@ from pathlib import Path
 
 from swqa_core.errors import SwqaError
 from swqa_core.scenario import load_scenario, nested, to_yaml
+from swqa_bringup.interrupts import Interrupted, raise_on_signals, signals_held
 from swqa_graph import names
 from swqa_graph.domains import DomainBusy, domain_lease
 from swqa_graph.exit_codes import ExitCode
@@ -85,20 +85,6 @@ class RunResult:
         """Wall time [s] of each phase of run_scenario, in order: {phase: seconds}."""
         return {name: round(t - self.marks[i][1], 4)
                 for i, (name, t) in enumerate(self.marks[1:])}
-
-
-class Interrupted(KeyboardInterrupt):
-    """SIGINT or SIGTERM (``signum``) interrupted a run. run_scenario raises it once it has
-    stopped the nodes, with the RunResult of what they reported (``result``; None when
-    nothing had started); a caller that does not catch it is interrupted as by Ctrl-C."""
-
-    def __init__(self, signum, result=None):
-        super().__init__(signal.Signals(signum).name)
-        self.signum, self.result = signal.Signals(signum), result
-
-
-def _raise_interrupted(signum, frame):
-    raise Interrupted(signum)
 
 
 def explicit_domain(value=None):
@@ -211,18 +197,20 @@ def _launch(plan, env, node_process, processes):
             entries.append((f"{n.package}/{n.exe}", n.args))
         spec = plan.log_dir / "composed.json"
         spec.write_text(spec_text(entries))
-        container = node_process("composed", None, None, env=env, log_dir=plan.log_dir,
-                                 argv=[str(executable("swqa_bringup", "graph_container")),
-                                       str(spec)])
-        for label in plan.composed:
-            processes[label] = container
+        with signals_held():        # an interrupt waits until the process is in processes
+            container = node_process("composed", None, None, env=env, log_dir=plan.log_dir,
+                                     argv=[str(executable("swqa_bringup", "graph_container")),
+                                           str(spec)])
+            for label in plan.composed:
+                processes[label] = container
     order = ["recorder", *(k for k in plan.nodes if k.startswith("link_")), "reference",
              "controller", "plant"]
     for label in order:
         if label in processes:
             continue
         n = plan.nodes[label]
-        processes[label] = node_process(label, n.package, n.exe, n.args, env, plan.log_dir)
+        with signals_held():
+            processes[label] = node_process(label, n.package, n.exe, n.args, env, plan.log_dir)
 
 
 def _reports(plan):
@@ -266,7 +254,7 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
             result.interrupted = getattr(exc, "signum", signal.SIGINT)
             say(f"swqa-run: {result.interrupted.name}: stopping the nodes (the bag keeps "
                 f"what was recorded)")
-        with _signals_held():
+        with signals_held(deliver=result.interrupted is None):
             _stop(result, plan, processes, stop_grace)
         result.mark("stop")
     _collect(result, plan, processes)
@@ -276,22 +264,6 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
         _judge(result, plan, scenario)
     result.mark("judge")
     return result
-
-
-class _signals_held:
-    """While the nodes stop, another SIGINT or SIGTERM waits (a second Ctrl-C would
-    otherwise leave them running); it is delivered when the block ends. Signals go to
-    the main thread only: elsewhere this does nothing."""
-
-    def __enter__(self):
-        self.held = threading.current_thread() is threading.main_thread()
-        if self.held:
-            signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
-
-    def __exit__(self, *exc):
-        if self.held:
-            signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})
-        return False
 
 
 def _stop(result, plan, processes, stop_grace):
@@ -500,8 +472,7 @@ def main(argv=None):
 
     print(f"swqa-run: {scenario.name} in {'real time' if args.realtime else 'lock-step'} "
           f"-> {bag_dir}" + (f", controller {controller}" if controller else ""), flush=True)
-    signal.signal(signal.SIGINT, _raise_interrupted)      # both stop the nodes first
-    signal.signal(signal.SIGTERM, _raise_interrupted)
+    raise_on_signals()          # SIGINT and SIGTERM: the nodes are stopped first
     try:
         result = run_scenario(scenario, bag_dir, args.realtime, args.timeout, progress,
                               controller=controller, domain=domain,
