@@ -101,22 +101,27 @@ def test_type_hashes_match_ros(s2_bag):
         assert store.hash_rihs01(type_name) == contents.channel_metadata[topic]["topic_type_hash"]
 
 
-def _recorded_graph(graph, probe, bag, scenario="S2"):
+def _recorded_graph(graph, probe, bag, scenario="S2", recorder_args=()):
     received = {t: subscribe(probe, cls, t) for t, cls in (
         (topics.PLANT_STATE, PlantState), (topics.REFERENCE, ReferenceState),
         (topics.COMMAND, ControlCommand))}
     clock = []
     probe.create_subscription(Clock, topics.CLOCK, clock.append, topics.CLOCK_QOS)
     recorder = graph.start("recorder", "swqa_bag", "recorder", "-p", f"bag:={bag}",
-                           "-p", "flush_period:=0.2")
+                           "-p", "flush_period:=0.2", *recorder_args)
     plant = start_graph(graph, scenario, "-p", "mode:=realtime", "-p", "wait_for_recorder:=true",
                         state_subscribers=2, probe=probe)
     return recorder, plant, received
 
 
 def test_sigint_mid_run_keeps_everything_received(graph, probe, tmp_path):
+    """Every message the probe had before the recorder's SIGINT is in the bag. The drain
+    ends at a message sent after the stop, or after drain_idle without any: a second here,
+    not the default 50 ms, since on a loaded host (two test workers) the recorder's
+    delivery once paused longer than that, and the drain ended before message 499 came."""
     bag = tmp_path / "cut"
-    recorder, plant, received = _recorded_graph(graph, probe, bag)
+    recorder, plant, received = _recorded_graph(graph, probe, bag,
+                                                recorder_args=("-p", "drain_idle:=1.0"))
     states = received[topics.PLANT_STATE]
     assert probe.spin_until(lambda: len(states) >= 500, 30)
     before = {t: [m.sequence for m in msgs] for t, msgs in received.items()}
