@@ -9,7 +9,7 @@ exits ``128 + signum`` (130, 143), instead of dying with a traceback (SIGINT) or
 
 import signal
 
-__all__ = ["Interrupted", "raise_on_signals", "signals_held"]
+__all__ = ["Interrupted", "raise_on_signals", "signals_held", "signal_of"]
 
 
 class Interrupted(KeyboardInterrupt):
@@ -20,6 +20,11 @@ class Interrupted(KeyboardInterrupt):
     def __init__(self, signum, result=None):
         super().__init__(signal.Signals(signum).name)
         self.signum, self.result = signal.Signals(signum), result
+
+
+def signal_of(exc):
+    """The signal a KeyboardInterrupt stands for: its ``signum`` (Interrupted), else SIGINT."""
+    return getattr(exc, "signum", signal.SIGINT)
 
 
 _held = {"depth": 0, "pending": None}

@@ -16,7 +16,6 @@ without ``--scenario``: exit 2 with one line naming it.
 import argparse
 import json
 import os
-import signal
 import sys
 import tempfile
 import time
@@ -25,7 +24,7 @@ from pathlib import Path
 
 from swqa_bag.bag_reader import read_bag
 from swqa_bringup.bag_flight import bag_scenario
-from swqa_bringup.interrupts import raise_on_signals, signals_held
+from swqa_bringup.interrupts import raise_on_signals, signal_of, signals_held
 from swqa_graph.params_file import ros_params_yaml
 from swqa_core.errors import SwqaError
 from swqa_graph import topics
@@ -147,7 +146,7 @@ def main(argv=None):
         print(f"swqa-replay-check: {exc}", file=sys.stderr)
         return ExitCode.BAD_INPUT
     except KeyboardInterrupt as exc:
-        signum = getattr(exc, "signum", signal.SIGINT)
+        signum = signal_of(exc)
         print(f"swqa-replay-check: interrupted ({signum.name}); its nodes stopped",
               file=sys.stderr)
         return 128 + signum

@@ -47,7 +47,7 @@ from pathlib import Path
 
 from swqa_core.errors import SwqaError
 from swqa_core.scenario import load_scenario, nested, to_yaml
-from swqa_bringup.interrupts import Interrupted, raise_on_signals, signals_held
+from swqa_bringup.interrupts import Interrupted, raise_on_signals, signal_of, signals_held
 from swqa_graph import names
 from swqa_graph.domains import DomainBusy, domain_lease
 from swqa_graph.exit_codes import ExitCode
@@ -251,7 +251,7 @@ def run_scenario(scenario, bag_dir, realtime=False, timeout=300.0, progress=None
             _supervise(result, plan, processes, timeout, progress)
             result.mark("flight")
         except KeyboardInterrupt as exc:
-            result.interrupted = getattr(exc, "signum", signal.SIGINT)
+            result.interrupted = signal_of(exc)
             say(f"swqa-run: {result.interrupted.name}: stopping the nodes (the bag keeps "
                 f"what was recorded)")
         with signals_held(deliver=result.interrupted is None):
@@ -483,7 +483,7 @@ def main(argv=None):
         print(f"swqa-run: {exc}", file=sys.stderr)
         return ExitCode.BAD_INPUT
     except KeyboardInterrupt as exc:
-        signum = getattr(exc, "signum", signal.SIGINT)
+        signum = signal_of(exc)
         if getattr(exc, "result", None) is None:
             print(f"swqa-run: {signum.name}: stopped, with no node running (before the "
                   f"flight or after its nodes had stopped)", file=sys.stderr)
@@ -493,12 +493,18 @@ def main(argv=None):
         print()
     print("\n".join(summary_lines(scenario, result, links)))
     if args.json:
-        Path(args.json).write_text(json.dumps({
-            "scenario": scenario.name, "bag": str(bag_dir), "domain": result.domain,
-            "metrics": result.metrics, "plant": result.plant, "recorder": result.recorder,
-            "counts": result.counts, "links": result.links, "phases": result.phases(),
-            "failures": result.failures}, indent=2))
+        _write_summary(args.json, scenario, bag_dir, result, metrics=result.metrics,
+                       counts=result.counts, links=result.links)
     return _exit_status(result)
+
+
+def _write_summary(path, scenario, bag_dir, result, **fields):
+    """--json: the run's summary, with ``fields`` (metrics and counts of a judged run, the
+    signal of an interrupted one)."""
+    Path(path).write_text(json.dumps({
+        "scenario": scenario.name, "bag": str(bag_dir), "domain": result.domain, **fields,
+        "plant": result.plant, "recorder": result.recorder, "phases": result.phases(),
+        "failures": result.failures}, indent=2))
 
 
 def _interrupted_status(result, json_path, scenario, bag_dir):
@@ -512,11 +518,8 @@ def _interrupted_status(result, json_path, scenario, bag_dir):
           f"the bag {bag_dir} keeps the {kept} messages recorded"
           + ("" if result.recorder else " (the recorder gave no report)"), file=sys.stderr)
     if json_path:
-        Path(json_path).write_text(json.dumps({
-            "scenario": scenario.name, "bag": str(bag_dir), "domain": result.domain,
-            "interrupted": result.interrupted.name, "plant": result.plant,
-            "recorder": result.recorder, "phases": result.phases(),
-            "failures": result.failures}, indent=2))
+        _write_summary(json_path, scenario, bag_dir, result,
+                       interrupted=result.interrupted.name)
     return 128 + result.interrupted
 
 
