@@ -115,10 +115,11 @@ def _recorded_graph(graph, probe, bag, scenario="S2", recorder_args=()):
 
 
 def test_sigint_mid_run_keeps_everything_received(graph, probe, tmp_path):
-    """Every message the probe had before the recorder's SIGINT is in the bag. The drain
-    ends at a message sent after the stop, or after drain_idle without any: a second here,
-    not the default 50 ms, since on a loaded host (two test workers) the recorder's
-    delivery once paused longer than that, and the drain ended before message 499 came."""
+    """Every message the probe had before the recorder's SIGINT is in the bag: it was
+    sent before the signal, however late the recorder's receive thread takes it in. The
+    drain ends at a message sent after the stop, or after drain_idle without any: a second
+    here, not the default 50 ms, so that a loaded host's pause in delivery (two test
+    workers) cannot end it early."""
     bag = tmp_path / "cut"
     recorder, plant, received = _recorded_graph(graph, probe, bag,
                                                 recorder_args=("-p", "drain_idle:=1.0"))
@@ -140,6 +141,15 @@ def test_sigint_mid_run_keeps_everything_received(graph, probe, tmp_path):
     assert counts == {t: contents.count(t) for t in counts}
     assert meta["message_count"] == sum(counts.values())
     assert report["lost"] == {}
+
+
+def test_a_message_sent_before_the_stop_belongs_to_the_bag_however_late_it_arrives():
+    from swqa_bag.recorder_node import sent_after_stop
+    stop = 1_000_000_000
+    assert not sent_after_stop(stop - 5, stop + 300_000_000, stop)   # late receive thread
+    assert not sent_after_stop(stop + 300_000_000, stop - 5, stop)   # a sender's clock ahead
+    assert sent_after_stop(stop + 1, stop + 2, stop)
+    assert not sent_after_stop(stop, stop, stop)
 
 
 def test_sigkill_leaves_a_readable_file(graph, probe, tmp_path):

@@ -15,8 +15,8 @@ their own that the loop does not wait on: a third less CPU per lock-step tick th
 for each message (bench/sil.py prints the CPU per tick). With ``batch_period`` 0 they
 share the loop's Wakeup and each message is taken as it comes.
 
-SIGINT or SIGTERM: it keeps taking the messages received before the signal (each
-topic's queue is drained until a message received after the signal shows up on it, or
+SIGINT or SIGTERM: it keeps taking the messages sent or received before the signal (each
+topic's queue is drained until a message sent and received after it shows up on it, or
 none has come for ``drain_idle`` seconds; at most ``drain_max``), writes them, closes the
 MCAP file and writes metadata.yaml, then writes a report (per topic: received, written,
 failed (the write a full disk interrupted: its chunk may have partly reached the disk),
@@ -57,13 +57,22 @@ _SEQUENCED = ("swqa_msgs/msg/ReferenceState", "swqa_msgs/msg/PlantState",
               "swqa_msgs/msg/MeasuredState", "swqa_msgs/msg/ControlCommand",
               "swqa_msgs/msg/ControllerStatus")
 
-__all__ = ["RecorderNode", "main"]
+__all__ = ["RecorderNode", "main", "sent_after_stop"]
 
 # The recorder's history per topic. Discovery does not tell a publisher's history depth
 # (it reads 0), and a latched topic delivers its whole history at once when the recorder
 # matches (the reference: every tick of the flight): a deep keep-last history never drops
 # one, and costs nothing until samples wait in it (Fast DDS allocates as they come).
 _READER_DEPTH = 1_000_000
+
+
+def sent_after_stop(source_ns, received_ns, stop_ns):
+    """True for a message that belongs after the stop: sent *and* received after it
+    [ns, system clock]. On one host a message published before the signal has a source
+    time before it, however late this process's receive thread takes it in (under load,
+    hundreds of ms after another subscriber had it); from another host, whose clock may
+    be ahead, the receive time still keeps what came before the stop."""
+    return min(source_ns, received_ns) > stop_ns
 
 
 def message_class(type_name):
@@ -100,7 +109,7 @@ class RecorderNode(SwqaNode, LoopNode):
         self.next_sequence = {}
         self.scenarios = []           # distinct resolved scenarios announced, in order
         self.stop_ns = None           # receive time of the stop signal, once stopping
-        self.after_stop = set()       # topics that delivered a message received after it
+        self.after_stop = set()       # topics that delivered a message sent after it
         self.last_wall = {}           # topic -> monotonic time of its last message
         self.ready_sent = False
         self.ready_pub = self.create_publisher(Bool, topics.RECORDER_READY, topics.LATCHED_QOS)
@@ -145,7 +154,8 @@ class RecorderNode(SwqaNode, LoopNode):
 
         def on_message(data, received_ns, source_ns):
             self.last_wall[topic] = time.monotonic()
-            if self.stop_ns is not None and received_ns > self.stop_ns:
+            if self.stop_ns is not None and sent_after_stop(source_ns, received_ns,
+                                                            self.stop_ns):
                 self.after_stop.add(topic)
                 return
             self.received[topic] += 1
