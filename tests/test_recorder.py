@@ -117,9 +117,9 @@ def _recorded_graph(graph, probe, bag, scenario="S2", recorder_args=()):
 def test_sigint_mid_run_keeps_everything_received(graph, probe, tmp_path):
     """Every message the probe had before the recorder's SIGINT is in the bag: it was
     sent before the signal, however late the recorder's receive thread takes it in. The
-    drain ends at a message sent after the stop, or after drain_idle without any: a second
-    here, not the default 50 ms, so that a loaded host's pause in delivery (two test
-    workers) cannot end it early."""
+    drain ends at a message sent after the stop (the plant flies on), or after drain_idle
+    without any: a second here, not the default 50 ms, only so that a pause in delivery on
+    a loaded host cannot end it first."""
     bag = tmp_path / "cut"
     recorder, plant, received = _recorded_graph(graph, probe, bag,
                                                 recorder_args=("-p", "drain_idle:=1.0"))
