@@ -299,8 +299,10 @@ def _collect(result, plan, processes):
     result.recorder = reports["recorder"]
     result.links = {s.link.name: reports[f"link_{s.link.name}"] for s in plan.links}
     if result.recorder is None:
-        result.failures.append("the recorder gave no report (it did not end cleanly: see "
-                               f"{plan.log_dir / 'recorder.log'})")
+        recorder = processes.get("recorder")      # none: an interrupt came before it started
+        log = recorder.log_path if recorder is not None else plan.log_dir
+        result.failures.append(f"the recorder gave no report (it did not end cleanly: see "
+                               f"{log})")
     elif result.recorder.get("error"):
         result.failures.append(f"the recorder failed: {result.recorder['error']}")
 
