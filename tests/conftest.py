@@ -100,7 +100,6 @@ def pytest_sessionfinish(session, exitstatus):
         session.exitstatus = pytest.ExitCode.TESTS_FAILED
 
 
-
 @pytest.fixture
 def domain():
     """A ROS_DOMAIN_ID leased for the test: no run of ours holds it and no DDS participant

@@ -70,8 +70,9 @@ def sent_after_stop(source_ns, received_ns, stop_ns):
     """True for a message that belongs after the stop: sent *and* received after it
     [ns, system clock]. On one host a message published before the signal has a source
     time before it, however late this process's receive thread takes it in (under load,
-    hundreds of ms after another subscriber had it); from another host, whose clock may
-    be ahead, the receive time still keeps what came before the stop."""
+    after another subscriber had it: docs/design.md, recorder durability); from another
+    host, whose clock may be ahead, the receive time still keeps what came before the
+    stop."""
     return min(source_ns, received_ns) > stop_ns
 
 
