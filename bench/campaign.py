@@ -16,7 +16,7 @@ the figures: other work shares the cores, so compare the ratios of one run.
 Targets (a flight's ms = wall / flights):
   T1  10 000 S2_real flights in-process: >= 5x fewer ms per flight than the old engine
   T2  the same with --workers 2: >= 1.8x the throughput of in-process on one thread (the
-      Dask scaling: each worker flies on one thread, as OMP_NUM_THREADS=1 makes it)
+      scaling over processes: each worker flies on one thread)
   T3  1000 S2 flights, a fresh swqa-campaign process (start-up included, the kernels
       cached): <= 1.5 s wall
   T4  one offline S2 flight (simulate, path and design given) after warm-up: <= 10 ms

@@ -8,8 +8,8 @@ used; every result is one JSON line on stdout.
     python bench/engine_probe.py plant SCENARIO REPEATS
 
 ``campaign``: the wall time [s] of run_campaign (bench/campaign.py's varied keys, seed 7)
-in-process (WORKERS 0; the engine's threads follow OMP_NUM_THREADS) or on a LocalCluster
-of WORKERS, after the kernels (if the tree has any) are loaded: their loading is timed
+in-process (WORKERS 0; the engine's threads follow OMP_NUM_THREADS) or on WORKERS
+worker processes (--workers), after the kernels (if the tree has any) are loaded: their loading is timed
 apart (``load``). ``offline``: the wall times of ``simulate`` of SCENARIO with its path
 and design made beforehand, after one warm-up run. ``plant``: the mean wall time per
 control period of the plant node's calls (advance, measure, air_data, wind_at,

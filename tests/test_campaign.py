@@ -1,5 +1,5 @@
 """Campaigns (docs/campaigns.md): the spec's checks, the distributions, each
-flight of the batch engine against its own single offline run, Dask against in-process,
+flight of the batch engine against its own single offline run, worker processes against in-process,
 resuming after a kill, and the report."""
 
 import math
@@ -438,7 +438,7 @@ def test_refused_flights_are_counted_apart_and_in_no_rate(tmp_path):
     assert "refused before flying: 6" in path.read_text()
 
 
-# -- processes: Dask = in-process, resume after a kill, no worker survives -------------
+# -- processes: workers = in-process, resume after a kill, no worker survives ----------
 @pytest.fixture(scope="module")
 def small(tmp_path_factory):
     """The SMALL campaign as a file, and its uninterrupted in-process table (one chunk)."""
@@ -450,31 +450,31 @@ def small(tmp_path_factory):
     return path, _rows(out.table())
 
 
-def test_local_cluster_of_two_gives_the_in_process_table(small, tmp_path):
+def test_two_worker_processes_give_the_in_process_table(small, tmp_path):
     path, whole = small
     token = f"SWQA_TEST_{uuid.uuid4().hex}"
     env = dict(os.environ, SWQA_TEST_TOKEN=token)
-    proc = _cli(str(path), "--out", str(tmp_path / "dask"), "--workers", "2", "--chunk", "7",
+    proc = _cli(str(path), "--out", str(tmp_path / "pool"), "--workers", "2", "--chunk", "7",
                 "--no-report", env=env)
     out, err = proc.communicate(timeout=240)
     assert proc.returncode == 0, err
-    assert "LocalCluster of 2 workers" in out
-    assert _rows(CampaignDirectory(tmp_path / "dask").table()) == whole
+    assert "(2 worker processes)" in out
+    assert _rows(CampaignDirectory(tmp_path / "pool").table()) == whole
     deadline = time.monotonic() + 10.0      # processes that just exited may linger briefly
     while survivors(token) and time.monotonic() < deadline:
         time.sleep(0.1)
-    assert survivors(token) == [], "a Dask process outlived swqa-campaign"
+    assert survivors(token) == [], "a worker process outlived swqa-campaign"
 
 
-def test_the_local_clusters_workers_allocate_as_a_plain_process():
-    """Dask's nanny sets MALLOC_TRIM_THRESHOLD_=65536, which turns glibc's dynamic mmap
-    threshold off (every large array faulted in anew); local_cluster's workers get
-    WORKER_MALLOC instead."""
-    from dask.distributed import Client
-    from swqa_core.campaign.parallel import WORKER_MALLOC, local_cluster
-    with local_cluster(1) as cluster, Client(cluster) as client:
-        seen = client.run(lambda: {k: os.environ.get(k) for k in WORKER_MALLOC})
-    assert list(seen.values()) == [{k: str(v) for k, v in WORKER_MALLOC.items()}]
+def test_the_worker_processes_fly_on_one_thread_and_leave_ctrl_c_to_the_driver():
+    from swqa_core.campaign.parallel import WorkerPool
+    with WorkerPool(2) as pool:
+        pids = {pool.submit(os.getpid).result() for _ in range(8)}
+        threads = pool.submit(os.getenv, "OMP_NUM_THREADS").result()
+        sigint = pool.submit(signal.getsignal, signal.SIGINT).result()
+    assert os.getpid() not in pids
+    assert threads == "1"
+    assert sigint == signal.SIG_IGN
 
 
 def test_a_killed_campaign_resumes_from_its_finished_chunks(small, tmp_path):

@@ -1,6 +1,6 @@
 """swqa-campaign under faults, with real processes: a Dask scheduler and workers started
-here from the venv's bin/ (one scheduler per test), workers killed, Ctrl-C sent to the
-campaign's process group. Each fault must give one line on stderr and a non-zero exit,
+here from the venv's bin/ (one scheduler per test), workers (Dask's and --workers') killed,
+Ctrl-C sent to the campaign's process group. Each fault must give one line on stderr and a non-zero exit,
 never a traceback or a hang, and a rerun must resume. Every wait polls with a deadline;
 every process started here is stopped at the end of its test."""
 
@@ -253,6 +253,49 @@ def test_a_killed_worker_fails_in_one_line_and_a_rerun_resumes(spec_file, tmp_pa
     assert _rows(out) == whole
 
 
+def pool_workers(pid):
+    """The pids of the WorkerPool processes of process ``pid`` (its children started by
+    multiprocessing's spawn; not its resource tracker)."""
+    children = Path(f"/proc/{pid}/task/{pid}/children").read_text().split()
+    found = []
+    for child in children:
+        try:
+            argv = Path(f"/proc/{child}/cmdline").read_bytes().split(b"\0")
+        except FileNotFoundError:
+            continue
+        if any(b"spawn_main" in a for a in argv):
+            found.append(int(child))
+    return found
+
+
+def test_a_killed_worker_process_fails_in_one_line_and_a_rerun_resumes(spec_file, tmp_path,
+                                                                       whole):
+    out = tmp_path / "d"
+    proc = campaign(spec_file, out, "--workers", "2")
+    try:
+        _until(lambda: chunks_on_disk(out) >= 1 or proc.poll() is not None, 180, "a chunk")
+        assert proc.poll() is None, "the campaign ended before a worker could be killed"
+        victim = pool_workers(proc.pid)[0]
+        os.kill(victim, signal.SIGKILL)
+        _, err = proc.communicate(timeout=HANG)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    assert proc.returncode == 1
+    line = _one_line(err)
+    done = chunks_on_disk(out)
+    assert line.startswith(f"swqa-campaign: worker process {victim} died (killed by "
+                           f"SIGKILL) while flights "), line
+    assert line.endswith(f"; {done} of {CHUNKS} chunks are on disk: run the same command "
+                         f"again to resume")
+    assert 1 <= done < CHUNKS
+    again = campaign(spec_file, out, "--workers", "2")
+    _, err = again.communicate(timeout=HANG)
+    assert again.returncode == 0, err
+    assert _rows(out) == whole
+
+
 def test_no_workers_left_fails_after_the_timeout_and_a_rerun_resumes(spec_file, tmp_path,
                                                                      processes, whole):
     address = scheduler(processes)
@@ -284,7 +327,7 @@ def test_no_workers_left_fails_after_the_timeout_and_a_rerun_resumes(spec_file, 
 # -- Ctrl-C ----------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("how", [(), ("--workers", "2")], ids=["in-process", "LocalCluster"])
+@pytest.mark.parametrize("how", [(), ("--workers", "2")], ids=["in-process", "workers"])
 def test_ctrl_c_stops_with_the_count_and_a_rerun_resumes(spec_file, tmp_path, whole, how):
     token = f"SWQA_TEST_{uuid.uuid4().hex}"
     env = dict(os.environ, SWQA_TEST_TOKEN=token)

@@ -1,5 +1,5 @@
 """Robust design (docs/tuning.md): the tuning file's checks, the score, McNemar's test, a
-small tuning in this process, on a LocalCluster and stopped and run again, refused
+small tuning in this process, on worker processes and stopped and run again, refused
 candidates scored, the tuned scenario file flown by the tools, and the shipped example's
 record against docs/tuning.md."""
 
@@ -202,13 +202,13 @@ def test_the_search_starts_at_the_base_and_is_seeded(tiny):
     assert not np.array_equal(a, CmaSearch(x0, 0.2, 4, 3).ask())
 
 
-def test_a_local_cluster_gives_the_in_process_result(tiny, tmp_path):
+def test_worker_processes_give_the_in_process_result(tiny, tmp_path):
     from swqa_core.tuning.search import tune
     path, directory, _ = tiny
-    result = tune(load_tuning(path), tmp_path / "dask", workers=2, progress=None)
-    assert result["executor"] == "LocalCluster of 2 workers"
-    assert _record(tmp_path / "dask") == _record(directory)
-    assert (tmp_path / "dask" / "tiny_tuned.yaml").read_text() == \
+    result = tune(load_tuning(path), tmp_path / "pool", workers=2, progress=None)
+    assert result["executor"] == "2 worker processes"
+    assert _record(tmp_path / "pool") == _record(directory)
+    assert (tmp_path / "pool" / "tiny_tuned.yaml").read_text() == \
         (directory / "tiny_tuned.yaml").read_text()
 
 

@@ -50,8 +50,8 @@ def main(argv=None):
         parser.add_argument("--out", help="result directory (default campaigns/<name>)")
         where = parser.add_mutually_exclusive_group()
         where.add_argument("--workers", type=int, default=0,
-                           help="worker processes of a Dask LocalCluster (default: none, "
-                                "in this process)")
+                           help="worker processes on this machine, one thread each "
+                                "(default: none, in this process)")
         where.add_argument("--dask", metavar="ADDRESS", help="an existing Dask scheduler")
         parser.add_argument("--dask-timeout", type=float, default=DASK_TIMEOUT,
                             metavar="S", help="seconds to wait for the Dask scheduler, for a "
@@ -75,7 +75,7 @@ def main(argv=None):
         flown = directory
         elapsed = time.perf_counter() - started
         how = (f"Dask scheduler {args.dask}" if args.dask else
-               f"LocalCluster of {args.workers} workers" if args.workers else "in-process")
+               f"{args.workers} worker processes" if args.workers else "in-process")
         print(f"== {spec.name}: {spec.total} flights in {elapsed:.1f} s ({how}) -> {directory}")
         if args.no_report:
             print("\n".join(summary_lines(summary(directory))))

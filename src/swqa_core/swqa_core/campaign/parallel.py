@@ -1,5 +1,5 @@
-"""Running a campaign's chunks: in this process, on a Dask LocalCluster of worker
-processes, or on an existing Dask scheduler; resumable.
+"""Running a campaign's chunks: in this process, on worker processes of this machine
+(a process pool), or on an existing Dask scheduler; resumable.
 
 A chunk is a range of flight indices. ``run_chunk`` (what a worker runs) rebuilds the
 flights from the text of campaign.yaml alone (the spec, the resolved base: every flight's
@@ -10,6 +10,12 @@ it and whatever else is in its chunk, so the table does not depend on the number
 workers, nor on the chunking. Chunks already on disk are not flown again: a campaign
 stopped half-way continues from its finished chunks when started again (with any chunk
 size).
+
+``--workers N`` runs on a ``WorkerPool``: N processes of the standard library's
+ProcessPoolExecutor, not a Dask LocalCluster, whose scheduler, nannies and worker
+start-up cost 5 s more on every campaign (docs/campaigns.md, T2). A worker that dies
+fails the campaign in one line (CampaignError: which process, how, and that a rerun
+resumes).
 
 On Dask, the driver holds at most ``2 x threads`` chunks in flight (at least 4), and
 fails with a CampaignError (one line: what happened, and that a rerun resumes) rather
@@ -27,14 +33,18 @@ Ctrl-C (KeyboardInterrupt) gives CampaignStopped: "stopped after K of N chunks".
 """
 
 import collections
+import concurrent.futures
 import contextlib
 import functools
 import hashlib
+import multiprocessing
+import os
 import shutil
 import signal
 import sys
 import threading
 import time
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 
 import yaml
@@ -48,17 +58,9 @@ from .sampling import plan_flights
 from .spec import campaign_from_mapping
 
 __all__ = ["run_chunk", "run_campaign", "Progress", "CampaignError", "CampaignStopped",
-           "worker_version", "local_cluster", "run_stored_campaign", "DASK_TIMEOUT",
-           "WORKER_MALLOC"]
+           "WorkerPool", "worker_version", "run_stored_campaign", "DASK_TIMEOUT"]
 
 DASK_TIMEOUT = 10.0         # [s] default of --dask-timeout
-# The malloc settings of the LocalCluster's workers. Dask's nanny sets
-# MALLOC_TRIM_THRESHOLD_=65536 in its workers (distributed.nanny.pre-spawn-environ), and
-# setting it turns glibc's dynamic mmap threshold off: every array above 128 kB is then
-# mapped and faulted in anew, and a chunk's thread spends 20 % of its time in the kernel
-# (0.35 s of 2.0 s per 500 S2_real flights; 0.02 s in a plain process). These restore a
-# plain process's behaviour (arrays up to 32 MiB reuse the heap); bench/campaign.py T2.
-WORKER_MALLOC = {"MALLOC_TRIM_THRESHOLD_": 128 * 2**20, "MALLOC_MMAP_THRESHOLD_": 32 * 2**20}
 _POLL = 0.5                 # [s] how often the driver looks at the scheduler while waiting
 _CACHE = DesignCache()      # a worker's designs, across its chunks
 # What each Dask worker evaluates before chunks are submitted: this package's version.
@@ -149,7 +151,7 @@ class _Tally:
 
 
 def run_campaign(spec, directory, workers=0, address=None, progress=True,
-                 timeout=DASK_TIMEOUT):
+                 timeout=DASK_TIMEOUT, pool=None):
     """Fly every flight of CampaignSpec ``spec`` not yet in ``directory`` (a path), in
     chunks of ``spec.chunk``, then write flights.parquet and flights.csv; returns the
     CampaignDirectory.
@@ -157,10 +159,12 @@ def run_campaign(spec, directory, workers=0, address=None, progress=True,
     Parameters
     ----------
     workers : int
-        0 runs in this process; N > 0 starts a Dask LocalCluster of N worker processes
-        (one thread each, on 127.0.0.1, no dashboard), closed on return.
+        0 runs in this process; N > 0 starts a WorkerPool of N worker processes (one
+        thread each), closed on return.
     address : str or None
         A Dask scheduler address (tcp://host:port): submit there instead.
+    pool : WorkerPool or None
+        An open WorkerPool to run on instead (left open: swqa-tune's).
     progress : bool
         Print the progress on stderr (module Progress).
     timeout : float, s
@@ -192,11 +196,16 @@ def run_campaign(spec, directory, workers=0, address=None, progress=True,
     try:
         if not todo:
             pass
-        elif address is None and not workers:
+        elif pool is not None:
+            _run_pool(text, todo, store, pool, tally)
+        elif address is not None:
+            _run_dask(text, todo, store, address, timeout, tally)
+        elif workers:
+            with WorkerPool(workers) as own:
+                _run_pool(text, todo, store, own, tally)
+        else:
             for flights in todo:
                 store(flights, run_chunk(text, *flights))
-        else:
-            _run_dask(text, todo, store, workers, address, timeout, tally)
     except KeyboardInterrupt:           # counted on disk: it may come in a chunk's writing
         raise CampaignStopped(len(out.done()), tally.chunks) from None
     finally:
@@ -204,6 +213,113 @@ def run_campaign(spec, directory, workers=0, address=None, progress=True,
             bar.close()
     out.assemble()
     return out
+
+
+class WorkerPool:
+    """``workers`` processes of this machine that run tasks (chunks, swqa-tune's
+    candidates): a concurrent.futures ProcessPoolExecutor whose processes are started
+    by 'spawn' (a fresh interpreter: no lock, thread or numba state of the driver is
+    inherited). Each flies on one thread (OMP_NUM_THREADS=1, engine.default_threads)
+    and ignores SIGINT: a terminal's Ctrl-C reaches the whole process group, and only
+    the driver is to answer it. They are started on entering, with SIGINT ignored
+    meanwhile (kept through exec: no interrupt can reach one before its initializer).
+    Leaving waits for them, or, on an exception (Ctrl-C, a fault), terminates them.
+
+    ``submit(function, *args)`` gives a concurrent.futures.Future; ``failure(exc)`` the
+    one-line account of a task's BrokenProcessPool (which process died, and how).
+    """
+
+    def __init__(self, workers):
+        if workers < 1:
+            raise ValueError("a WorkerPool needs at least one worker")
+        self.workers = workers
+        self._executor, self._processes = None, []
+
+    def __enter__(self):
+        before = set(multiprocessing.active_children())
+        self._executor = concurrent.futures.ProcessPoolExecutor(
+            self.workers, mp_context=multiprocessing.get_context("spawn"),
+            initializer=_worker_started)
+        with _sigint_ignored():
+            # one task per worker: the executor starts a process per task while none is
+            # idle, so every worker starts here
+            started = [self._executor.submit(os.getpid) for _ in range(self.workers)]
+        self._processes = [p for p in multiprocessing.active_children() if p not in before]
+        try:
+            for future in started:
+                future.result()
+        except BaseException:
+            self.terminate()
+            raise
+        return self
+
+    def submit(self, function, *args):
+        return self._executor.submit(function, *args)
+
+    def failure(self, exc):
+        """What became of the pool's processes, after BrokenProcessPool ``exc``."""
+        for p in self._processes:       # the executor stops the others: wait for it
+            p.join(timeout=10)
+        dead = [p for p in self._processes if p.exitcode not in (None, 0)]
+        # the executor ends the survivors with SIGTERM: a death of another kind first
+        dead.sort(key=lambda p: p.exitcode == -signal.SIGTERM)
+        if not dead:
+            return f"a worker process died ({_line(exc)})"
+        p = dead[0]
+        how = (f"killed by {signal.Signals(-p.exitcode).name}" if p.exitcode < 0 else
+               f"exit status {p.exitcode}")
+        return f"worker process {p.pid} died ({how})"
+
+    def terminate(self):
+        """Stop every worker now (SIGTERM), their tasks abandoned."""
+        if self._executor is None:
+            return
+        self._executor.shutdown(wait=False, cancel_futures=True)
+        for p in self._processes:
+            if p.is_alive():
+                p.terminate()
+        for p in self._processes:
+            p.join(timeout=10)
+        self._executor = None
+
+    def __exit__(self, exc_type, *rest):
+        if exc_type is None:
+            self._executor.shutdown(wait=True)
+            self._executor = None
+        else:
+            self.terminate()
+        return False
+
+
+def _worker_started():
+    """A WorkerPool process's initializer (class docstring)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    os.environ["OMP_NUM_THREADS"] = "1"
+
+
+def _run_pool(text, todo, store, pool, tally):
+    """Fly the chunks ``todo`` on WorkerPool ``pool``, ``2 x workers`` at a time, and
+    store each as it completes; CampaignError when a worker dies or a chunk fails."""
+    queue = collections.deque(todo)
+    pending = {}
+    while queue or pending:
+        while queue and len(pending) < 2 * pool.workers:
+            start, stop = queue.popleft()
+            pending[pool.submit(run_chunk, text, start, stop)] = (start, stop)
+        finished, _ = concurrent.futures.wait(
+            pending, return_when=concurrent.futures.FIRST_COMPLETED)
+        for future in finished:
+            start, stop = pending.pop(future)
+            try:
+                result = future.result()
+            except BrokenProcessPool as exc:
+                raise CampaignError(f"{pool.failure(exc)} while flights {start}..{stop - 1} "
+                                    f"were in flight; {tally.resume()}") from None
+            except Exception as exc:
+                raise CampaignError(f"flights {start}..{stop - 1} failed in a worker "
+                                    f"process: {type(exc).__name__}: {_line(exc)}; "
+                                    f"{tally.resume()}") from None
+            store((start, stop), result)
 
 
 def run_stored_campaign(spec, directory):
@@ -223,9 +339,9 @@ def run_stored_campaign(spec, directory):
     return elapsed
 
 
-def _run_dask(text, todo, store, workers, address, timeout, tally):
+def _run_dask(text, todo, store, address, timeout, tally):
     with _quiet_dask():
-        _run_dask_quietly(text, todo, store, workers, address, timeout, tally)
+        _run_dask_quietly(text, todo, store, address, timeout, tally)
 
 
 @contextlib.contextmanager
@@ -253,61 +369,24 @@ def _quiet_dask():
             logger.setLevel(level)
 
 
-def _run_dask_quietly(text, todo, store, workers, address, timeout, tally):
-    import logging
-
+def _run_dask_quietly(text, todo, store, address, timeout, tally):
     from dask.distributed import Client
     from distributed.comm.addressing import get_address_host_port
 
-    if address is not None:
-        where = f"the Dask scheduler at {address}"
-        try:
-            get_address_host_port(address)
-        except ValueError as exc:
-            raise ParameterError(f"--dask {address}: not a scheduler address such as "
-                                 f"tcp://host:8786 ({_line(exc)})") from None
-        try:
-            client = Client(address, timeout=timeout)
-        except OSError:
-            raise CampaignError(f"cannot reach {where} within {timeout:g} s "
-                                f"(--dask-timeout)") from None
-        with client:
-            _check_workers(client, where, timeout)
-            _submit(client, text, todo, store, where, timeout, tally)
-        return
-    where = f"the LocalCluster of {workers} workers"
-    # The workers ignore SIGINT: a Ctrl-C at the terminal reaches the whole process
-    # group, and only the driver is to answer it (and close them). They are spawned with
-    # SIGINT ignored (kept through exec, and Python then leaves it so), and a worker the
-    # nanny restarts later ignores it from its preload (dask_setup).
-    with _sigint_ignored():
-        cluster = local_cluster(workers, preload=[__name__], silence_logs=logging.CRITICAL)
-    with cluster, Client(cluster) as client:
+    where = f"the Dask scheduler at {address}"
+    try:
+        get_address_host_port(address)
+    except ValueError as exc:
+        raise ParameterError(f"--dask {address}: not a scheduler address such as "
+                             f"tcp://host:8786 ({_line(exc)})") from None
+    try:
+        client = Client(address, timeout=timeout)
+    except OSError:
+        raise CampaignError(f"cannot reach {where} within {timeout:g} s "
+                            f"(--dask-timeout)") from None
+    with client:
         _check_workers(client, where, timeout)
         _submit(client, text, todo, store, where, timeout, tally)
-
-
-def local_cluster(workers, **kwargs):
-    """A Dask LocalCluster of ``workers`` worker processes of one thread each, on
-    127.0.0.1, without a dashboard, their malloc as a plain process's (WORKER_MALLOC);
-    ``kwargs`` go to LocalCluster."""
-    import dask
-    from dask.distributed import LocalCluster
-    environ = {f"distributed.nanny.pre-spawn-environ.{k}": v for k, v in WORKER_MALLOC.items()}
-    with dask.config.set(environ):
-        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                            host="127.0.0.1", dashboard_address=None,
-                            scheduler_kwargs={"dashboard": False,
-                                              "dashboard_address": "127.0.0.1:0"},
-                            **kwargs)
-
-
-def dask_setup(worker):
-    """Preload of the LocalCluster's workers (``_run_dask``): ignore SIGINT."""
-    try:
-        signal.signal(signal.SIGINT, signal.SIG_IGN)
-    except ValueError:          # not the main thread: the spawn's disposition stays
-        pass
 
 
 @contextlib.contextmanager

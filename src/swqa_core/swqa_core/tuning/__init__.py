@@ -3,7 +3,7 @@ uncertain flights, and proved on flights the search never saw (docs/tuning.md).
 
   spec.py       the tuning file (config/tuning/*.yaml) and its checks
   evaluate.py   a candidate's training flights (the campaign engine), its score J, where
-                the flights fly (in-process, LocalCluster, Dask scheduler)
+                the flights fly (in-process, worker processes, Dask scheduler)
   optimiser.py  CMA-ES (pycma) in the unit cube, seeded and replayable
   search.py     the run: generations, budget, resume, sensitivity profile, validation,
                 the record and the tuned scenario file

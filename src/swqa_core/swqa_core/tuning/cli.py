@@ -60,8 +60,8 @@ def main(argv=None):
         parser.add_argument("--out", help="tuning directory (default tuning/<name>)")
         where = parser.add_mutually_exclusive_group()
         where.add_argument("--workers", type=int, default=0,
-                           help="worker processes of a Dask LocalCluster (default: none, "
-                                "in this process)")
+                           help="worker processes on this machine, one thread each "
+                                "(default: none, in this process)")
         where.add_argument("--dask", metavar="ADDRESS", help="an existing Dask scheduler")
         parser.add_argument("--evaluations", type=int,
                             help="budget: candidates in all (default: the file's)")

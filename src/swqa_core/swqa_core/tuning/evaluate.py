@@ -199,9 +199,9 @@ def min_margin(summary):
 
 
 class Executor:
-    """Where the tasks run: in this process (``workers`` 0, no ``address``), on a Dask
-    LocalCluster of ``workers`` processes (one thread each, 127.0.0.1, no dashboard;
-    started on entering, closed on leaving), or on the Dask scheduler at ``address``.
+    """Where the tasks run: in this process (``workers`` 0, no ``address``), on a
+    campaign.parallel.WorkerPool of ``workers`` processes (started on entering, closed on
+    leaving), or on the Dask scheduler at ``address``.
 
     ``map(tasks)`` runs [(key, function, args)] and yields (key, result) as each ends;
     ``campaign_arguments`` are what ``campaign.parallel.run_campaign`` takes to run on
@@ -212,44 +212,43 @@ class Executor:
         if workers < 0:
             raise ValueError("workers must be >= 0")
         self.workers, self.address = workers, address
-        self._cluster = self._client = None
+        self._pool = self._client = None
 
     @property
     def where(self):
         return (f"Dask scheduler {self.address}" if self.address else
-                f"LocalCluster of {self.workers} workers" if self.workers else "in-process")
+                f"{self.workers} worker processes" if self.workers else "in-process")
 
     def __enter__(self):
-        if self.address is None and not self.workers:
-            return self
-        import logging
-
-        from dask.distributed import Client
-
-        from ..campaign.parallel import local_cluster
         if self.address is not None:
+            from dask.distributed import Client
             self._client = Client(self.address)
-        else:
-            self._cluster = local_cluster(self.workers, silence_logs=logging.ERROR)
-            self._client = Client(self._cluster)
+        elif self.workers:
+            from ..campaign.parallel import WorkerPool
+            self._pool = WorkerPool(self.workers).__enter__()
         return self
 
     def __exit__(self, *exc):
         if self._client is not None:
             self._client.close()
-        if self._cluster is not None:
-            self._cluster.close()
-        self._client = self._cluster = None
+        if self._pool is not None:
+            self._pool.__exit__(*exc)
+        self._client = self._pool = None
         return False
 
     @property
     def campaign_arguments(self):
-        """{workers, address} for run_campaign: this executor's scheduler, if any."""
-        if self._client is None:
-            return {"workers": 0, "address": None}
-        return {"workers": 0, "address": self._client.scheduler.address}
+        """{address} or {pool} for run_campaign: this executor's workers, if any."""
+        if self._client is not None:
+            return {"address": self._client.scheduler.address}
+        if self._pool is not None:
+            return {"pool": self._pool}
+        return {}
 
     def map(self, tasks):
+        if self._pool is not None:
+            yield from self._map_pool(tasks)
+            return
         if self._client is None:
             for key, function, args in tasks:
                 yield key, function(*args)
@@ -261,3 +260,16 @@ class Executor:
                    for key, function, args in tasks}
         for future in as_completed(futures):
             yield futures[future], future.result()
+
+    def _map_pool(self, tasks):
+        from concurrent.futures import as_completed
+        from concurrent.futures.process import BrokenProcessPool
+        futures = {self._pool.submit(function, *args): key for key, function, args in tasks}
+        for future in as_completed(futures):
+            try:
+                result = future.result()
+            except BrokenProcessPool as exc:
+                raise SwqaError(f"{self._pool.failure(exc)} while evaluating "
+                                f"{futures[future]}; run the same command again to "
+                                f"continue") from None
+            yield futures[future], result

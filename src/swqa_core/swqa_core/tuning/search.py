@@ -3,7 +3,7 @@ the training flights; then the sensitivity profile, the held-out validation, the
 and the tuned scenario file.
 
     generation g     ask the popsize candidates; fly every chunk of every candidate at
-                     once (evaluate.Executor: in this process, a LocalCluster or a Dask
+                     once (evaluate.Executor: in this process, worker processes or a Dask
                      scheduler); store each candidate with its rows as it completes;
                      tell the optimiser -J of each
     budget           a new generation starts only if it fits: g popsize + popsize <=
