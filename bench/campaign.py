@@ -26,6 +26,7 @@ Targets (a flight's ms = wall / flights):
 
 import argparse
 import json
+import math
 import os
 import shutil
 import statistics
@@ -48,6 +49,10 @@ PROBE = HERE / "engine_probe.py"
 _FIRST_KERNEL = ("import time; t = time.perf_counter(); "
                  "from swqa_core.model.aero import stall_blend; stall_blend(0.1, 0.2, 50.0); "
                  "print(time.perf_counter() - t)")
+
+
+# What a fresh swqa-campaign imports before it reads its file.
+_T3_IMPORTS = "import swqa_core.campaign.cli, swqa_core.campaign.parallel"
 
 
 def load():
@@ -148,6 +153,7 @@ def main():
         # -- T1, T2: 10 000 S2_real flights -------------------------------------------------
         chunk = 1000
         t1 = {"old": [], "new": [], "new1": [], "new_w2": []}
+        timelines = []                          # --workers 2: when its chunks were written
         loaded = []
         for _ in rounds:
             t1["old"].append(old.probe("campaign", "S2_real", args.big, chunk, 0)["wall"])
@@ -156,7 +162,9 @@ def main():
             loaded.append(out["load"])
             t1["new1"].append(new.probe("campaign", "S2_real", args.big, chunk, 0,
                                         threads=1)["wall"])
-            t1["new_w2"].append(new.probe("campaign", "S2_real", args.big, chunk, 2)["wall"])
+            pool = new.probe("campaign", "S2_real", args.big, chunk, 2)
+            t1["new_w2"].append(pool["wall"])
+            timelines.append(pool)
         ms = {k: median(v) / args.big * 1e3 for k, v in t1.items()}
         print(f"(each new in-process run: its kernels loaded from the cache, and the warm-up "
               f"flights flown, in {median(loaded):.2f} s before the timing starts)")
@@ -171,6 +179,13 @@ def main():
               f"the throughput of in-process on one thread (target >= 1.8x): "
               f"{verdict(scaling >= 1.8)}; {ms['new'] / ms['new_w2']:.2f}x that of in-process "
               f"on {threads} threads  [{load()}]")
+        line = timelines[-1]
+        steps = [b - a for a, b in zip(line["chunks_at"][::2], line["chunks_at"][2::2])]
+        print(f"T2's timeline (the last run): the first chunk on disk {line['chunks_at'][0]:.2f} s "
+              f"after the start, then one every {median(steps) if steps else math.nan:.2f} s per "
+              f"worker, the last at "
+              f"{line['chunks_at'][-1]:.2f} s, the table at {line['table_at']:.2f} s, the "
+              f"command done at {line['wall']:.2f} s")
 
         # -- T3: 1000 S2 flights, a fresh swqa-campaign process -----------------------------
         spec = scratch / "bench_S2.yaml"
@@ -190,6 +205,18 @@ def main():
               f"fresh process (start-up and the kernels' cache load included): old "
               f"{walls['old']:.2f} s, new {walls['new']:.2f} s ({walls['old'] / walls['new']:.1f}x;"
               f" target <= 1.5 s): {verdict(walls['new'] <= 1.5)}  [{load()}]")
+        # where T3's wall goes: a process that only imports the command's modules, one
+        # that also makes its first kernel call, and the flights in a process past both
+        parts = {"imports": [], "kernel": [], "flights": []}
+        for _ in rounds:
+            parts["imports"].append(new.run(["-c", _T3_IMPORTS])[0])
+            parts["kernel"].append(new.run(["-c", _T3_IMPORTS + "; " + _FIRST_KERNEL])[0])
+            parts["flights"].append(new.probe("campaign", "S2", args.flights, 500, 0)["wall"])
+        part = {k: median(v) for k, v in parts.items()}
+        print(f"T3's parts: interpreter and swqa-campaign's imports {part['imports']:.2f} s, "
+              f"with numba's first kernel call {part['kernel']:.2f} s; the {args.flights} "
+              f"flights (designs, kernels, metrics, tables) in a process past both "
+              f"{part['flights']:.2f} s")
 
         # -- T4: one offline S2 flight -------------------------------------------------------
         t4 = {"old": [], "new": []}

@@ -10,7 +10,8 @@ used; every result is one JSON line on stdout.
 ``campaign``: the wall time [s] of run_campaign (bench/campaign.py's varied keys, seed 7)
 in-process (WORKERS 0; the engine's threads follow OMP_NUM_THREADS) or on WORKERS
 worker processes (--workers), after the kernels (if the tree has any) are loaded: their loading is timed
-apart (``load``). ``offline``: the wall times of ``simulate`` of SCENARIO with its path
+apart (``load``); ``chunks_at`` and ``table_at``: when each chunk's file and flights.csv
+were written [s after the start]. ``offline``: the wall times of ``simulate`` of SCENARIO with its path
 and design made beforehand, after one warm-up run. ``plant``: the mean wall time per
 control period of the plant node's calls (advance, measure, air_data, wind_at,
 disturbance_at) on a replay of the offline flight's commands, per replay.
@@ -61,12 +62,18 @@ def campaign(base, flights, chunk, workers):
     spec = campaign_from_mapping(campaign_mapping(base, int(flights), int(chunk)))
     directory = Path(tempfile.mkdtemp(prefix="swqa_probe_"))
     try:
+        epoch = time.time()
         started, cpu = time.perf_counter(), time.process_time()
         run_campaign(spec, directory / "run", workers=int(workers), progress=False)
         wall, cpu = time.perf_counter() - started, time.process_time() - cpu
+        # when each chunk's table reached the disk, and the whole table [s after start]
+        chunks = sorted(f.stat().st_mtime - epoch
+                        for f in (directory / "run" / "chunks").glob("*.parquet"))
+        csv = directory / "run" / "flights.csv"
+        table = csv.stat().st_mtime - epoch if csv.exists() else None
     finally:
         shutil.rmtree(directory, ignore_errors=True)
-    return {"wall": wall, "cpu": cpu, "load": load}
+    return {"wall": wall, "cpu": cpu, "load": load, "chunks_at": chunks, "table_at": table}
 
 
 def offline(name, runs):

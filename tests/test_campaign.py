@@ -477,6 +477,27 @@ def test_the_worker_processes_fly_on_one_thread_and_leave_ctrl_c_to_the_driver()
     assert sigint == signal.SIG_IGN
 
 
+def test_a_script_without_a_main_guard_is_told_why_its_workers_did_not_start(small,
+                                                                           tmp_path):
+    path, _ = small
+    script = tmp_path / "unguarded.py"
+    script.write_text(
+        "from swqa_core.campaign.parallel import CampaignError, run_campaign\n"
+        "from swqa_core.campaign.spec import load_campaign\n"
+        "try:\n"
+        f"    run_campaign(load_campaign({str(path)!r}), {str(tmp_path / 'd')!r}, workers=2,\n"
+        "                 progress=False)\n"
+        "except CampaignError as exc:\n"
+        "    print(f'refused: {exc}')\n")
+    out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
+                         timeout=120)
+    refused = [line for line in out.stdout.splitlines() if line.startswith("refused: ")]
+    assert refused, out.stdout + out.stderr
+    assert refused[0].startswith("refused: the worker processes did not start: worker "
+                                 "process "), refused[0]
+    assert 'needs its work under `if __name__ == "__main__":`' in refused[0]
+
+
 def test_a_killed_campaign_resumes_from_its_finished_chunks(small, tmp_path):
     path, whole = small
     target = tmp_path / "killed"

@@ -248,6 +248,15 @@ class WorkerPool:
         try:
             for future in started:
                 future.result()
+        except BrokenProcessPool as exc:
+            # what a worker prints (the usual cause: a script that starts a pool when it
+            # is imported, without `if __name__ == "__main__":`) is on stderr already
+            reason = self.failure(exc)
+            self.terminate()
+            raise CampaignError(f"the worker processes did not start: {reason}; a script "
+                                f"that runs flights on worker processes needs its work "
+                                f"under `if __name__ == \"__main__\":` (each worker imports "
+                                f"the main module)") from None
         except BaseException:
             self.terminate()
             raise
