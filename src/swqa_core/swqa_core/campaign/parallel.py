@@ -13,7 +13,7 @@ size).
 
 ``--workers N`` runs on a ``WorkerPool``: N processes of the standard library's
 ProcessPoolExecutor, not a Dask LocalCluster, whose scheduler, nannies and worker
-start-up cost 5 s more on every campaign (docs/campaigns.md, T2). A worker that dies
+start-up cost about 5 s more on 10 000 flights (docs/campaigns.md, T2). A worker that dies
 fails the campaign in one line (CampaignError: which process, how, and that a rerun
 resumes).
 
