@@ -13,9 +13,9 @@ size).
 
 ``--workers N`` runs on a ``WorkerPool``: N processes of the standard library's
 ProcessPoolExecutor, not a Dask LocalCluster, whose scheduler, nannies and worker
-start-up cost about 5 s more on 10 000 flights (docs/campaigns.md, T2). A worker that dies
-fails the campaign in one line (CampaignError: which process, how, and that a rerun
-resumes).
+start-up cost about 5 s more on 10 000 flights (docs/campaigns.md, T2). A worker that
+dies fails the campaign in one line (CampaignError: which process, how, and that a
+rerun resumes).
 
 On Dask, the driver holds at most ``2 x threads`` chunks in flight (at least 4), and
 fails with a CampaignError (one line: what happened, and that a rerun resumes) rather
