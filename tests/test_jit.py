@@ -1,6 +1,6 @@
 """The compiler of the kernels (swqa_core.jit): the cache key covers every kernel's
-source, processes that do not compute do not import numba, and the kernels are plain
-Python that flies the compiled numbers."""
+source, processes that do not compute do not import numba (nor do a few kernel calls
+made interpreted), and the kernels are plain Python that flies the compiled numbers."""
 
 import os
 import re
@@ -54,6 +54,28 @@ def test_processes_that_do_not_compute_do_not_import_numba():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_a_design_checked_interpreted_loads_no_numba_and_is_the_compiled_design():
+    """jit.interpreted (swqa-run's design check and judging): the kernels run as Python
+    in that thread, numba is never imported, and the design is the compiled one."""
+    sets = ["aircraft.mass=1.7"]
+    design = load_scenario("S2", sets=sets).controller_design()
+    code = ("import sys, numpy as np; from swqa_core import jit; "
+            "from swqa_core.scenario import load_scenario\n"
+            "with jit.interpreted():\n"
+            f"    d = load_scenario('S2', sets={sets!r}).controller_design()\n"
+            "np.save(sys.argv[1], np.concatenate([np.ravel(d.gain), d.margins])); "
+            "print('numba' in sys.modules)")
+    target = Path(os.environ.get("TMPDIR", "/tmp")) / f"swqa_design_{os.getpid()}.npy"
+    try:
+        out = subprocess.run([sys.executable, "-c", code, str(target)], capture_output=True,
+                             text=True, check=True)
+        gains = np.load(target)
+    finally:
+        target.unlink(missing_ok=True)
+    assert out.stdout.strip() == "False"
+    assert np.array_equal(gains, np.concatenate([np.ravel(design.gain), design.margins]))
 
 
 def test_the_kernels_run_as_python_and_fly_the_compiled_numbers():

@@ -45,6 +45,7 @@ from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
 
+from swqa_core import jit
 from swqa_core.errors import SwqaError
 from swqa_core.scenario import load_scenario, nested, to_yaml
 from swqa_bringup.interrupts import Interrupted, raise_on_signals, signal_of, signals_held
@@ -332,12 +333,13 @@ def _judge(result, plan, scenario):
              if t in plan.recorded and t not in explained]
     result.failures += tick_topic_failures(contents, ticks, sim.control_steps,
                                            sim.control_rate)
-    try:
-        record = flight_record(contents, scenario)
-    except ValueError as exc:
-        result.failures.append(str(exc))
-        return
-    result.metrics = scenario_metrics(record, scenario)
+    with jit.interpreted():             # a few kernel calls: not worth numba's start-up
+        try:
+            record = flight_record(contents, scenario)
+        except ValueError as exc:
+            result.failures.append(str(exc))
+            return
+        result.metrics = scenario_metrics(record, scenario)
 
 
 _JUDGES = ("swqa_bag.bag_reader", "swqa_bringup.bag_flight", "swqa_bringup.run_checks",
@@ -541,11 +543,14 @@ def _exit_status(result):
 
 def _design_refusal(scenario, controller):
     """Why the scenario's lq design is refused before flying (the DesignError's text),
-    or None; only for our controller node, which would refuse it at start-up."""
+    or None; only for our controller node, which would refuse it at start-up. The
+    kernels of the design (the trim's forces) run interpreted (jit.interpreted): this
+    process never loads numba."""
     if controller is not None or scenario.controller.law != "lq":
         return None
     try:
-        scenario.controller_design()
+        with jit.interpreted():
+            scenario.controller_design()
     except SwqaError as exc:
         return str(exc)
     return None

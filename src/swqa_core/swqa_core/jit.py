@@ -26,9 +26,14 @@ a change to a kernel in another file that it calls would leave a stale entry; he
 change to any kernel module recompiles them all. ``python -m swqa_core.cli.kernels`` compiles
 or loads every kernel the project calls (``make setup`` runs it), and prints the time.
 ``NUMBA_DISABLE_JIT=1`` runs the kernels as the Python they are (slow, for debugging
-and for tests that patch ``math``).
+and for tests that patch ``math``). ``with jit.interpreted():`` does so in one thread of
+a process that has not compiled them, for a few calls not worth numba's start-up: swqa-run
+checks the scenario's design that way (0.7 s of numba's import and cache load saved
+beside the nodes starting; the interpreted kernels give the compiled numbers bit for
+bit, tests/test_jit.py).
 """
 
+import contextlib
 import functools
 import hashlib
 import importlib
@@ -37,8 +42,8 @@ import shutil
 import threading
 from pathlib import Path
 
-__all__ = ["kernel", "Kernel", "prange", "compiled", "cache_directory", "KERNEL_MODULES",
-           "kernel_digest", "source_digest", "WARM_MARKER", "prune_caches"]
+__all__ = ["kernel", "Kernel", "prange", "compiled", "interpreted", "cache_directory",
+           "KERNEL_MODULES", "kernel_digest", "source_digest", "WARM_MARKER", "prune_caches"]
 
 # The modules that define kernels (relative to the package): their sources together
 # key the cache. tests/test_jit.py checks that every module using @kernel is listed.
@@ -56,6 +61,13 @@ _lock = threading.Lock()
 _compiled = False
 
 prange = range                  # numba.prange once kernels are compiled (module docstring)
+
+
+class _Interpreted(threading.local):
+    depth = 0                   # > 0: within ``interpreted()`` in this thread
+
+
+_interpreted = _Interpreted()
 
 
 class Kernel:
@@ -85,6 +97,8 @@ class Kernel:
         return types.Dispatcher(self.dispatcher)
 
     def __call__(self, *args):
+        if self._dispatcher is None and _interpreted.depth:
+            return self.py_func(*args)
         return self.dispatcher(*args)
 
     def __repr__(self):
@@ -120,6 +134,17 @@ def compiled():
                 dispatcher._cache = cache(k.py_func)
             k._dispatcher = dispatcher
         _compiled = True
+
+
+@contextlib.contextmanager
+def interpreted():
+    """Meanwhile, in this thread, a kernel runs as its Python function unless the kernels
+    are compiled already (module docstring): numba is neither imported nor loaded."""
+    _interpreted.depth += 1
+    try:
+        yield
+    finally:
+        _interpreted.depth -= 1
 
 
 def _module_name(path):
