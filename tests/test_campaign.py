@@ -467,7 +467,7 @@ def test_two_worker_processes_give_the_in_process_table(small, tmp_path):
 
 
 def test_the_worker_processes_fly_on_one_thread_and_leave_ctrl_c_to_the_driver():
-    from swqa_core.campaign.parallel import WorkerPool
+    from swqa_core.campaign.pool import WorkerPool
     with WorkerPool(2) as pool:
         pids = {pool.submit(os.getpid).result() for _ in range(8)}
         threads = pool.submit(os.getenv, "OMP_NUM_THREADS").result()

@@ -224,7 +224,7 @@ class Executor:
             from dask.distributed import Client
             self._client = Client(self.address)
         elif self.workers:
-            from ..campaign.parallel import WorkerPool
+            from ..campaign.pool import WorkerPool
             self._pool = WorkerPool(self.workers).__enter__()
         return self
 
