@@ -33,7 +33,6 @@ lambda_k* (k = 1..N) of (IV.4),
 which still points the search back towards (IV.4): CMA-ES uses the ranks of J only.
 """
 
-import functools
 import hashlib
 import math
 from dataclasses import dataclass
@@ -44,10 +43,9 @@ import yaml
 from ..analysis.outcome import REFUSED
 from ..campaign.engine import DesignCache, fly_flights
 from ..campaign.results import chunk_table
-from ..campaign.sampling import plan_flights
+from ..campaign.worker import flight_scenarios, planned
 from ..campaign.spec import campaign_from_mapping
 from ..errors import SwqaError
-from ..scenario import load_scenario
 from ..scenario.loader import to_yaml
 
 __all__ = ["Score", "score", "candidate_campaign", "campaign_text", "fly_chunk",
@@ -130,25 +128,12 @@ def campaign_text(campaign, base):
                            "base": yaml.safe_load(to_yaml(base))}, sort_keys=False, width=100)
 
 
-@functools.lru_cache(maxsize=8)
-def _campaign(text_hash, text):
-    stored = yaml.safe_load(text)
-    base = load_scenario(stored["base"])
-    spec = campaign_from_mapping(stored["campaign"], source="a candidate", base=base)
-    return base, plan_flights(spec, base.flat())
-
-
 def fly_chunk(text, start, stop):
     """The table rows (campaign.results.chunk_table) of flights [start, stop) of the
     campaign whose ``campaign_text`` is ``text``: what a task runs, in this process or
     on a worker. No series are kept (a candidate's report needs its rows only)."""
-    base, plan = _campaign(hashlib.sha256(text.encode()).hexdigest(), text)
-    scenarios = []
-    for k in range(start, stop):
-        try:
-            scenarios.append(base.with_values(plan.overrides(k), source=f"flight {k}"))
-        except ValueError as exc:
-            scenarios.append(exc)
+    base, plan = planned(text, source="a candidate")
+    scenarios = flight_scenarios(base, plan, range(start, stop))
     outcome = fly_flights(scenarios, DesignCache(), np.zeros(0))
     table = chunk_table(plan, range(start, stop), outcome)
     return {name: (np.asarray(column).tolist() if isinstance(column, np.ndarray) else
