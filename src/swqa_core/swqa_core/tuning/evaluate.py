@@ -185,7 +185,7 @@ def min_margin(summary):
 
 class Executor:
     """Where the tasks run: in this process (``workers`` 0, no ``address``), on a
-    campaign.parallel.WorkerPool of ``workers`` processes (started on entering, closed on
+    campaign.pool.WorkerPool of ``workers`` processes (started on entering, closed on
     leaving), or on the Dask scheduler at ``address``.
 
     ``map(tasks)`` runs [(key, function, args)] and yields (key, result) as each ends;
