@@ -1,11 +1,13 @@
 """The node graph in lock-step equals the offline simulation of the same scenario, also
 with the real aircraft or only the controller's design model changed."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from swqa_msgs.msg import ControlCommand, ControllerStatus, MeasuredState, PlantState
 
-from graph_helpers import start_graph, subscribe, summary
+from graph_helpers import params_file, start_graph, subscribe, summary
 from swqa_core.scenario import load_scenario
 from swqa_core.sim.simulate import simulate
 from swqa_graph import topics
@@ -63,6 +65,27 @@ def test_lockstep_equals_offline(graph, probe, name, changes):
     if changes:       # the change reached the flight: it is not the plain scenario's
         plain = simulate(load_scenario(name)).record.state
         assert np.max(np.abs(plain - offline.record.state)) > 1e-3
+
+
+def test_the_reference_node_publishes_the_offline_path_without_numba(graph, probe):
+    """Its path's kernels run interpreted (the node's docstring): every tick's reference
+    equals the offline path's sample, and its process maps no numba (llvmlite's LLVM)."""
+    from swqa_msgs.msg import ReferenceState
+
+    from swqa_graph.conversions import msg_to_reference
+    sc = load_scenario("S2_real")
+    got = subscribe(probe, ReferenceState, topics.REFERENCE)
+    reference = graph.start("reference", "swqa_reference", "reference_node",
+                            "--params-file", params_file(graph, sc))
+    ticks = sc.simulation.control_steps + 1
+    assert probe.spin_until(lambda: len(got) >= ticks or reference.poll() is not None,
+                            60), reference.output()[-2000:]
+    maps = Path(f"/proc/{reference.proc.pid}/maps").read_text()
+    assert "llvmlite" not in maps and "numba" not in maps
+    path = sc.reference_path()
+    expected = [path.sample(sc.simulation.tick_time(n)) for n in range(ticks)]
+    assert [m.sequence for m in got] == list(range(ticks))
+    assert [msg_to_reference(m) for m in got] == expected     # every field, bit for bit
 
 
 def test_tick_writers_keep_the_flight_up_to_a_cap():

@@ -8,9 +8,16 @@ controller holds the reference of tick n long before the state of tick n, and du
 flight the reference costs the graph nothing (no clock to follow, no message per tick on
 the lock-step's two cores). The node then stays up, so a late subscriber still gets the
 whole path, until it is stopped.
+
+The path's kernels (the trim's forces) run interpreted here (swqa_core.jit.interpreted,
+bit for bit the compiled numbers): its few hundred calls take 0.08 s, where importing
+and loading numba would take about a second of the CPU that the other nodes need while
+they all start.
 """
 
 from swqa_msgs.msg import ReferenceState
+
+from swqa_core import jit
 
 from swqa_graph import topics
 from swqa_graph.conversions import reference_cdr
@@ -24,13 +31,15 @@ class ReferenceNode(SwqaNode, LoopNode):
     def __init__(self, wakeup=None, **node_options):
         super().__init__("swqa_reference", **node_options)
         self.scenario = declare_node_parameters(self).scenario
-        path = self.scenario.reference_path()
         sim = self.scenario.simulation
         ticks = sim.control_steps + 1
+        with jit.interpreted():
+            path = self.scenario.reference_path()
+            samples = [path.sample(sim.tick_time(n)) for n in range(ticks)]
         qos = topics.flight_qos(ticks)
         self.pub = self.create_publisher(ReferenceState, topics.REFERENCE, qos)
-        for n in range(ticks):
-            self.pub.publish(reference_cdr(path.sample(sim.tick_time(n)), n))
+        for n, sample in enumerate(samples):
+            self.pub.publish(reference_cdr(sample, n))
         announce_scenario(self, self.scenario)
         self.get_logger().info(
             f"scenario {self.scenario.name}: published all {ticks} ticks at "
