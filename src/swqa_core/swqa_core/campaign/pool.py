@@ -20,6 +20,7 @@ from .worker import run_chunk
 
 __all__ = ["WorkerPool", "run_on_pool"]
 
+
 class WorkerPool:
     """``workers`` processes of this machine that run tasks (chunks, swqa-tune's
     candidates): a concurrent.futures ProcessPoolExecutor whose processes are started
