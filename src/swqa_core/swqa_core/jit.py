@@ -27,10 +27,10 @@ change to any kernel module recompiles them all. ``python -m swqa_core.cli.kerne
 or loads every kernel the project calls (``make setup`` runs it), and prints the time.
 ``NUMBA_DISABLE_JIT=1`` runs the kernels as the Python they are (slow, for debugging
 and for tests that patch ``math``). ``with jit.interpreted():`` does so in one thread of
-a process that has not compiled them, for a few calls not worth numba's start-up: swqa-run
-checks the scenario's design that way (0.7 s of numba's import and cache load saved
-beside the nodes starting; the interpreted kernels give the compiled numbers bit for
-bit, tests/test_jit.py).
+a process that has not compiled them, for a few calls not worth numba's start-up:
+swqa-run's design check and judging, and the reference node's path, run that way (the
+interpreted kernels give the compiled numbers bit for bit, tests/test_jit.py; what it
+saves: docs/design.md, "Lock-step speed").
 """
 
 import contextlib

@@ -10,9 +10,9 @@ the lock-step's two cores). The node then stays up, so a late subscriber still g
 whole path, until it is stopped.
 
 The path's kernels (the trim's forces) run interpreted here (swqa_core.jit.interpreted,
-bit for bit the compiled numbers): its few hundred calls take 0.08 s, where importing
-and loading numba would take about a second of the CPU that the other nodes need while
-they all start.
+bit for bit the compiled numbers): building the node takes 0.17 s of CPU, against 0.91 s
+when it imported and loaded numba, CPU that the other nodes need while they all start
+(bench/node_startup.py).
 """
 
 from swqa_msgs.msg import ReferenceState
