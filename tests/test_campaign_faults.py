@@ -253,6 +253,22 @@ def test_a_killed_worker_fails_in_one_line_and_a_rerun_resumes(spec_file, tmp_pa
     assert _rows(out) == whole
 
 
+def _after_chunks(proc, out, chunks, act, what):
+    """Once ``chunks`` chunks of the campaign ``proc`` are on disk in ``out``, call
+    ``act`` (a fault) and return the campaign's stderr when it ended; the campaign's
+    process group is killed if it outlives the test."""
+    try:
+        _until(lambda: chunks_on_disk(out) >= chunks or proc.poll() is not None, 180,
+               f"{chunks} chunks")
+        assert proc.poll() is None, f"the campaign ended before {what}"
+        act()
+        return proc.communicate(timeout=HANG)[1]
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+
+
 def pool_workers(pid):
     """The pids of the WorkerPool processes of process ``pid`` (its children started by
     multiprocessing's spawn; not its resource tracker)."""
@@ -272,16 +288,14 @@ def test_a_killed_worker_process_fails_in_one_line_and_a_rerun_resumes(spec_file
                                                                        whole):
     out = tmp_path / "d"
     proc = campaign(spec_file, out, "--workers", "2")
-    try:
-        _until(lambda: chunks_on_disk(out) >= 1 or proc.poll() is not None, 180, "a chunk")
-        assert proc.poll() is None, "the campaign ended before a worker could be killed"
-        victim = pool_workers(proc.pid)[0]
-        os.kill(victim, signal.SIGKILL)
-        _, err = proc.communicate(timeout=HANG)
-    finally:
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait()
+    victims = []
+
+    def kill_a_worker():
+        victims.append(pool_workers(proc.pid)[0])
+        os.kill(victims[0], signal.SIGKILL)
+
+    err = _after_chunks(proc, out, 1, kill_a_worker, "a worker could be killed")
+    victim, = victims
     assert proc.returncode == 1
     line = _one_line(err)
     done = chunks_on_disk(out)
@@ -333,15 +347,8 @@ def test_ctrl_c_stops_with_the_count_and_a_rerun_resumes(spec_file, tmp_path, wh
     env = dict(os.environ, SWQA_TEST_TOKEN=token)
     out = tmp_path / "d"
     proc = campaign(spec_file, out, *how, env=env)
-    try:
-        _until(lambda: chunks_on_disk(out) >= 2 or proc.poll() is not None, 180, "2 chunks")
-        assert proc.poll() is None, "the campaign ended before Ctrl-C"
-        os.killpg(proc.pid, signal.SIGINT)           # as a terminal's Ctrl-C: the group
-        _, err = proc.communicate(timeout=HANG)
-    finally:
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait()
+    # SIGINT to the group, as a terminal's Ctrl-C
+    err = _after_chunks(proc, out, 2, lambda: os.killpg(proc.pid, signal.SIGINT), "Ctrl-C")
     assert proc.returncode == 130
     done = chunks_on_disk(out)
     assert _one_line(err) == (f"swqa-campaign: stopped after {done} of {CHUNKS} chunks; run "

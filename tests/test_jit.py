@@ -56,6 +56,18 @@ def test_processes_that_do_not_compute_do_not_import_numba():
     assert out.stdout.strip() == "False"
 
 
+def _saved_by(code, **environ):
+    """(the array that ``python -c code FILE`` saved to FILE with np.save, its stdout),
+    run with ``environ`` added to this environment."""
+    target = Path(os.environ.get("TMPDIR", "/tmp")) / f"swqa_jit_{os.getpid()}.npy"
+    try:
+        out = subprocess.run([sys.executable, "-c", code, str(target)], check=True,
+                             env={**os.environ, **environ}, capture_output=True, text=True)
+        return np.load(target), out.stdout
+    finally:
+        target.unlink(missing_ok=True)
+
+
 def test_a_design_checked_interpreted_loads_no_numba_and_is_the_compiled_design():
     """jit.interpreted (swqa-run's design check and judging): the kernels run as Python
     in that thread, numba is never imported, and the design is the compiled one."""
@@ -67,14 +79,8 @@ def test_a_design_checked_interpreted_loads_no_numba_and_is_the_compiled_design(
             f"    d = load_scenario('S2', sets={sets!r}).controller_design()\n"
             "np.save(sys.argv[1], np.concatenate([np.ravel(d.gain), d.margins])); "
             "print('numba' in sys.modules)")
-    target = Path(os.environ.get("TMPDIR", "/tmp")) / f"swqa_design_{os.getpid()}.npy"
-    try:
-        out = subprocess.run([sys.executable, "-c", code, str(target)], capture_output=True,
-                             text=True, check=True)
-        gains = np.load(target)
-    finally:
-        target.unlink(missing_ok=True)
-    assert out.stdout.strip() == "False"
+    gains, stdout = _saved_by(code)
+    assert stdout.strip() == "False"
     assert np.array_equal(gains, np.concatenate([np.ravel(design.gain), design.margins]))
 
 
@@ -88,13 +94,7 @@ def test_the_kernels_run_as_python_and_fly_the_compiled_numbers():
             f"r = simulate(load_scenario('S2_real', {overrides!r})).record; "
             "np.save(sys.argv[1], np.column_stack([r.state, r.thrust, r.moment, r.alpha, "
             "r.wind, r.commanded_thrust, r.actual_thrust]))")
-    target = Path(os.environ.get("TMPDIR", "/tmp")) / f"swqa_interpreted_{os.getpid()}.npy"
-    try:
-        subprocess.run([sys.executable, "-c", code, str(target)], check=True,
-                       env={**os.environ, "NUMBA_DISABLE_JIT": "1"}, capture_output=True)
-        interpreted = np.load(target)
-    finally:
-        target.unlink(missing_ok=True)
+    interpreted, _ = _saved_by(code, NUMBA_DISABLE_JIT="1")
     expected = np.column_stack([compiled.state, compiled.thrust, compiled.moment,
                                 compiled.alpha, compiled.wind, compiled.commanded_thrust,
                                 compiled.actual_thrust])
